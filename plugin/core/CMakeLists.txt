@@ -1,0 +1,3 @@
+target_sources(soro PRIVATE
+  Diagnostics.cpp
+)

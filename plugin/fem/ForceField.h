@@ -1,0 +1,42 @@
+#pragma once
+// Tetrahedral force-field interface of the numerics layer (no Simbody header here: built with NDEBUG).
+//
+// A force field sees the nodal positions of one soft body as a flat vector x of size 3n
+// (node-major: x[3i+0..2] = position of node i, mm) and contributes
+//   W(x)            strain energy (mN.mm = uJ),
+//   f(x) = -dW/dx   the elastic force ON the nodes (mN), added into a 3n vector,
+//   K(x) = d2W/dx2  the consistent tangent stiffness (mN/mm), added element by element.
+// With these signs the quasi-static equilibrium of Eq. 1 of the seed paper reads
+//   f_ext + f(x) + H^T lambda = 0 and Newton solves K dx = f_ext + f(x) (+ H^T lambda).
+// The model (rest shape, material constants) is fixed at construction; positions come in as an
+// argument, so a force field holds no state and can be shared by many runs.
+#include <Eigen/Core>
+#include <array>
+#include <vector>
+
+namespace soro::fem {
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+using Mat12 = Eigen::Matrix<double, 12, 12>;
+using Tet = std::array<int, 4>;
+
+// Receives the 12x12 element stiffness blocks (rows/cols ordered node-major over `nodes`).
+class ElementMatrixSink {
+public:
+    virtual ~ElementMatrixSink() = default;
+    virtual void addElementMatrix(const Tet& nodes, const Mat12& Ke) = 0;
+};
+
+class ForceField {
+public:
+    virtual ~ForceField() = default;
+    // W(x), in mN.mm.
+    virtual double calcEnergy(const Eigen::Ref<const Eigen::VectorXd>& x) const = 0;
+    // f += -dW/dx, in mN.
+    virtual void addForce(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> f) const = 0;
+    // K += d2W/dx2 (symmetric), in mN/mm, one 12x12 block per element.
+    virtual void addStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, ElementMatrixSink& K) const = 0;
+};
+
+}  // namespace soro::fem
