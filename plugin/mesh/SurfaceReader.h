@@ -1,0 +1,14 @@
+#pragma once
+// Reader of surface meshes through assimp (internal header): STL (ASCII and binary), OBJ, PLY.
+// Points and triangles only (polygons are triangulated, identical vertices joined); the file is
+// read from memory with the format named by the content sniffer, not by the file extension.
+#include "mesh/MeshReader.h"
+
+#include <string_view>
+
+namespace soro::mesh::detail {
+
+// `format` is "stl", "obj" or "ply".
+VolumeMesh readSurface(std::string_view content, const std::string& path, const std::string& format);
+
+}  // namespace soro::mesh::detail

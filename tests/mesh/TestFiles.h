@@ -1,0 +1,23 @@
+#pragma once
+// Temporary files for the mesh tests.
+#include "MeshWriters.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+
+namespace soro::mesh::testing {
+
+// A fresh file path in this process's temporary directory, holding `bytes`
+inline std::string tempFile(const std::string& name, const std::string& bytes) {
+    const std::filesystem::path dir =
+        std::filesystem::path(::testing::TempDir()) / ("soro_mesh_tests_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    const std::string path = (dir / name).string();
+    writeFile(path, bytes);
+    return path;
+}
+
+}  // namespace soro::mesh::testing
