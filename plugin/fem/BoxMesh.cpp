@@ -1,5 +1,6 @@
 #include "fem/BoxMesh.h"
 
+#include <Eigen/Geometry>
 #include <stdexcept>
 
 namespace soro::fem {

@@ -1,0 +1,40 @@
+#include "fem/TetForceField.h"
+
+namespace soro::fem {
+
+double TetForceField::calcEnergy(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+    elements_.checkSize(x.size(), "calcEnergy: x");
+    // W = sum_e V0 psi(F_e)
+    double W = 0;
+    for (int e = 0; e < elements_.getNumElements(); ++e)
+        W += elements_.getRest(e).volume * calcEnergyDensity(e, elements_.calcDeformationGradient(x, e));
+    return W;
+}
+
+void TetForceField::addForce(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> f) const {
+    elements_.checkSize(x.size(), "addForce: x");
+    elements_.checkSize(f.size(), "addForce: f");
+    // f_a -= V0 P g_a, element by element
+    for (int e = 0; e < elements_.getNumElements(); ++e)
+        elements_.addElementForce(e, calcFirstPiola(e, elements_.calcDeformationGradient(x, e)), f);
+}
+
+void TetForceField::addStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, ElementMatrixSink& K) const {
+    elements_.checkSize(x.size(), "addStiffness: x");
+    // K_e = V0 B^T (dP/dF) B, handed to the sink element by element
+    Mat12 Ke;
+    for (int e = 0; e < elements_.getNumElements(); ++e) {
+        elements_.calcElementStiffness(e, calcTangent(e, elements_.calcDeformationGradient(x, e)), Ke);
+        K.addElementMatrix(elements_.getTet(e), Ke);
+    }
+}
+
+std::vector<double> TetForceField::calcVonMisesStress(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+    elements_.checkSize(x.size(), "calcVonMisesStress: x");
+    std::vector<double> vm(elements_.getNumElements());
+    for (int e = 0; e < elements_.getNumElements(); ++e)
+        vm[e] = calcElementVonMises(e, elements_.calcDeformationGradient(x, e));
+    return vm;
+}
+
+}  // namespace soro::fem

@@ -1,0 +1,6 @@
+soro_add_numerics_test(fem_tests soro_fem
+  test_derivatives.cpp
+  test_force_fields.cpp
+  test_patch.cpp
+  test_mass.cpp
+)

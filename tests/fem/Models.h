@@ -1,0 +1,30 @@
+#pragma once
+// The force fields under test, built on one mesh (tests only).
+#include "fem/CorotationalTetrahedronFEM.h"
+#include "fem/HyperelasticTetrahedronFEM.h"
+#include "fem/LinearTetrahedronFEM.h"
+
+#include <memory>
+#include <string>
+
+namespace soro::fem::test {
+
+struct NamedModel {
+    std::string name;
+    std::shared_ptr<TetForceField> ff;
+};
+
+// The five models with the same per-element constants.
+inline std::vector<NamedModel> makeAllModels(const TetElements& el, const std::vector<Lame>& lame) {
+    using Co = CorotationalTetrahedronFEM;
+    using Hy = HyperelasticTetrahedronFEM;
+    return {
+        {"Linear", std::make_shared<LinearTetrahedronFEM>(el, lame)},
+        {"CorotationalLarge", std::make_shared<Co>(el, lame, Co::Method::Large)},
+        {"CorotationalPolar", std::make_shared<Co>(el, lame, Co::Method::Polar)},
+        {"NeoHookean", std::make_shared<Hy>(el, lame, Hy::Material::NeoHookean)},
+        {"StVenantKirchhoff", std::make_shared<Hy>(el, lame, Hy::Material::StVenantKirchhoff)},
+    };
+}
+
+}  // namespace soro::fem::test

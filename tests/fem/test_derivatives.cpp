@@ -1,0 +1,77 @@
+// Derivative checks of every tetrahedral force field (DerivativeCheck.h): forces are minus the
+// gradient of the energy and the stiffness is the derivative of minus the forces, at random
+// deformed states with large rigid rotations.
+#include "DerivativeCheck.h"
+#include "Models.h"
+#include "fem/BoxMesh.h"
+
+#include <gtest/gtest.h>
+
+namespace soro::fem::test {
+namespace {
+
+// A 2x1x1-cell box (12 tets) with per-element constants, so that element indexing is exercised.
+struct Fixture {
+    TetMesh mesh = makeBoxMesh(Vec3(2, 1, 1.5), 2, 1, 1);
+    TetElements elements{mesh.points, mesh.tetrahedra};
+    std::vector<Lame> lame;
+    Fixture() {
+        std::vector<double> E, nu;
+        for (std::size_t e = 0; e < mesh.tetrahedra.size(); ++e) {
+            E.push_back(800 + 50.0 * e);
+            nu.push_back(0.2 + 0.02 * e);
+        }
+        lame = lameFromYoungPoisson(E, nu, mesh.tetrahedra.size());
+    }
+};
+
+class Derivatives : public ::testing::TestWithParam<int> {};
+
+TEST_P(Derivatives, ForceIsMinusEnergyGradientAndStiffnessIsForceDerivative) {
+    Fixture fx;
+    const NamedModel model = makeAllModels(fx.elements, fx.lame)[GetParam()];
+    SCOPED_TRACE(model.name);
+    const Eigen::VectorXd X = fx.elements.getRestVector();
+    std::mt19937 rng(1234 + GetParam());
+    const double h = 1e-5;  // mm, against cells of 1 mm
+    for (int trial = 0; trial < 5; ++trial) {
+        // Perturbations up to 0.15 mm on 1 mm cells (strains ~ 0.2), rotated by a random rotation
+        const Eigen::VectorXd x = randomDeformedState(X, 0.15, rng);
+        for (int e = 0; e < fx.elements.getNumElements(); ++e)
+            ASSERT_GT(fx.elements.calcDeformationGradient(x, e).determinant(), 0.2);
+        const DerivativeErrors err = checkDerivatives(*model.ff, x, h);
+        EXPECT_LT(err.force, 1e-6) << "trial " << trial;
+        EXPECT_LT(err.stiffness, 1e-6) << "trial " << trial;
+        EXPECT_LT(err.symmetry, 1e-10) << "trial " << trial;
+    }
+}
+
+std::string modelName(const ::testing::TestParamInfo<int>& info) {
+    static const char* names[] = {"Linear", "CorotationalLarge", "CorotationalPolar", "NeoHookean",
+                                  "StVenantKirchhoff"};
+    return names[info.param];
+}
+
+INSTANTIATE_TEST_SUITE_P(AllModels, Derivatives, ::testing::Range(0, 5), modelName);
+
+// Strongly compressed and sheared states (J ~ 0.3 .. 0.6) where the rotation terms dominate.
+TEST(DerivativesLargeStrain, CorotationalAndHyperelasticUnderLargeStrain) {
+    Fixture fx;
+    const auto models = makeAllModels(fx.elements, fx.lame);
+    const Eigen::VectorXd X = fx.elements.getRestVector();
+    std::mt19937 rng(99);
+    Mat3 A;
+    A << 0.7, 0.4, -0.1, 0.05, 0.6, 0.3, -0.2, 0.1, 0.8;  // homogeneous shear + compression
+    Eigen::VectorXd x = randomDeformedState(X, 0.05, rng);
+    for (Eigen::Index i = 0; i < x.size() / 3; ++i) x.segment<3>(3 * i) = A * x.segment<3>(3 * i);
+    for (const auto& m : models) {
+        SCOPED_TRACE(m.name);
+        const DerivativeErrors err = checkDerivatives(*m.ff, x, 1e-5);
+        EXPECT_LT(err.force, 1e-6);
+        EXPECT_LT(err.stiffness, 1e-6);
+        EXPECT_LT(err.symmetry, 1e-10);
+    }
+}
+
+}  // namespace
+}  // namespace soro::fem::test
