@@ -56,7 +56,7 @@ bool Cursor::skipSpace() {
 }
 
 std::string_view Cursor::token(const char* what) {
-    if (!skipSpace()) fail(std::string("unexpected end of file in ") + what);
+    if (!skipSpace()) fail(std::string("unexpected end of file in ") + what + " (truncated file?)");
     // A token runs to the next whitespace character
     std::size_t start = pos_;
     while (pos_ < text_.size() && !std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
@@ -108,7 +108,7 @@ bool Cursor::skipPast(std::string_view needle) {
 
 std::string_view Cursor::bytes(std::size_t n, const char* what) {
     line_ = 0;
-    if (n > remaining()) fail(std::string("unexpected end of file in ") + what);
+    if (n > remaining()) fail(std::string("unexpected end of file in ") + what + " (truncated file?)");
     std::string_view out = text_.substr(pos_, n);
     pos_ += n;
     return out;

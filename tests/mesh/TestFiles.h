@@ -20,4 +20,14 @@ inline std::string tempFile(const std::string& name, const std::string& bytes) {
     return path;
 }
 
+// Assertions on error messages (GoogleTest only, no gmock)
+inline ::testing::AssertionResult hasSubstr(const std::string& text, const std::string& part) {
+    if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure() << "'" << text << "' does not contain '" << part << "'";
+}
+inline ::testing::AssertionResult startsWith(const std::string& text, const std::string& prefix) {
+    if (text.rfind(prefix, 0) == 0) return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure() << "'" << text << "' does not start with '" << prefix << "'";
+}
+
 }  // namespace soro::mesh::testing

@@ -1,0 +1,160 @@
+// Bad files: every error is a MeshError naming the file (and the line for ASCII content); damaged
+// files never crash or hang the readers.
+#include "TestFiles.h"
+
+#include "mesh/MeshReader.h"
+
+#include <gtest/gtest.h>
+
+namespace soro::mesh {
+namespace {
+
+using namespace soro::mesh::testing;
+
+// The message of the MeshError thrown by readMesh (fails the test if none is thrown)
+std::string readError(const std::string& path) {
+    try {
+        readMesh(path);
+    } catch (const MeshError& e) {
+        return e.what();
+    }
+    ADD_FAILURE() << "no MeshError for " << path;
+    return "";
+}
+
+// A small Gmsh 2.2 file with one tetrahedron on line 13; `line13` and `line7` replace those lines
+std::string gmshFile(const std::string& line7 = "20 1 0 0", const std::string& line13 = "1 4 2 0 1 10 20 30 40") {
+    return "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n4\n10 0 0 0\n" + line7 + "\n30 0 1 0\n40 0 0 1\n"
+           "$EndNodes\n$Elements\n1\n" + line13 + "\n$EndElements\n";
+}
+
+TEST(MeshErrors, GmshReferenceFileReads) {
+    const VolumeMesh mesh = readMesh(tempFile("good.msh", gmshFile()));
+    EXPECT_EQ(mesh.tetrahedra, (std::vector<std::array<int, 4>>{{0, 1, 2, 3}}));
+}
+
+TEST(MeshErrors, WrongNodeCountNamesTheLine) {
+    const std::string path = tempFile("short.msh", gmshFile("20 1 0 0", "1 4 2 0 1 10 20 30"));
+    EXPECT_EQ(readError(path), path + ":13: element 1 (tetrahedron): expected 4 node tags, got 3");
+}
+
+TEST(MeshErrors, BadNumberNamesTheLine) {
+    const std::string path = tempFile("badnumber.msh", gmshFile("20 1 zz 0"));
+    EXPECT_EQ(readError(path), path + ":7: expected a number in $Nodes, got 'zz'");
+}
+
+TEST(MeshErrors, UnknownNodeTag) {
+    const std::string path = tempFile("badtag.msh", gmshFile("20 1 0 0", "1 4 2 0 1 10 20 30 99"));
+    EXPECT_EQ(readError(path), path + ":13: element 1 refers to node tag 99, which is not in $Nodes");
+}
+
+TEST(MeshErrors, TruncatedGmshAscii) {
+    const std::string full = gmshFile();
+    const std::string path = tempFile("truncated.msh", full.substr(0, full.find("40 0 0 1") + 4));
+    const std::string message = readError(path);
+    EXPECT_TRUE(startsWith(message, path + ":"));
+    EXPECT_TRUE(hasSubstr(message, "unexpected end of file in $Nodes (truncated file?)"));
+}
+
+TEST(MeshErrors, SectionEndsBeforeTheAnnouncedCount) {
+    std::string text = gmshFile();
+    text.replace(text.find("$Nodes\n4"), 8, "$Nodes\n5");
+    const std::string path = tempFile("fewer.msh", text);
+    EXPECT_EQ(readError(path), path + ":10: $Nodes announces 5 entries but ends after 4");
+}
+
+TEST(MeshErrors, HostileCountIsRejectedBeforeAllocating) {
+    std::string text = gmshFile();
+    text.replace(text.find("$Nodes\n4"), 8, "$Nodes\n4000000000000");
+    const std::string path = tempFile("hostile.msh", text);
+    EXPECT_TRUE(hasSubstr(readError(path), "announces 4000000000000 nodes but only"));
+    const std::string vtk = tempFile("hostile.vtk", "# vtk DataFile Version 3.0\nx\nBINARY\nDATASET UNSTRUCTURED_GRID\n"
+                                                    "POINTS 100000000000 float\n\x01\x02");
+    EXPECT_TRUE(hasSubstr(readError(vtk), "announces 100000000000 points but only"));
+}
+
+TEST(MeshErrors, TruncatedBinaryFiles) {
+    const TestMesh m = makeTestMesh();
+    for (const std::string& full : {gmsh22(m, true), gmsh41(m, true), vtkLegacy(m, true, false)}) {
+        const std::string path = tempFile("truncated.bin", full.substr(0, full.size() / 2));
+        const std::string message = readError(path);
+        EXPECT_TRUE(startsWith(message, path + ": "));
+        EXPECT_TRUE(hasSubstr(message, "(truncated file?)"));
+    }
+}
+
+TEST(MeshErrors, LegacyIndexOutOfRange) {
+    const std::string path = tempFile("range.vtk", "# vtk DataFile Version 3.0\nx\nASCII\nDATASET UNSTRUCTURED_GRID\n"
+                                                   "POINTS 4 float\n0 0 0 1 0 0 0 1 0 0 0 1\n"
+                                                   "CELLS 1 5\n4 0 1 2 99\nCELL_TYPES 1\n10\n");
+    EXPECT_EQ(readError(path), path + ": cell 0 refers to point 99, but the file has 4 points");
+}
+
+TEST(MeshErrors, VtuDamagedData) {
+    const TestMesh m = makeTestMesh();
+    VtuOptions o;
+    // Base64 cut in the middle of the points array
+    o.encoding = VtuEncoding::Base64;
+    std::string text = vtu(m, o);
+    const std::size_t points = text.find("format=\"binary\">\n") + 17;
+    text.erase(points + 12, 8);
+    const std::string cut = tempFile("cut.vtu", text);
+    EXPECT_TRUE(hasSubstr(readError(cut), "DataArray 'Points'"));
+    // Corrupt zlib stream
+    o.encoding = VtuEncoding::AppendedRawZlib;
+    text = vtu(m, o);
+    const std::size_t data = text.find("\n_") + 2;
+    const std::size_t zstart = data + 6 * 4;  // UInt32 header: 3 values + 3 block sizes (96 bytes of points)
+    for (std::size_t k = 2; k < 10; ++k) text[zstart + k] = static_cast<char>(text[zstart + k] ^ 0x5a);
+    const std::string corrupt = tempFile("corrupt.vtu", text);
+    EXPECT_TRUE(hasSubstr(readError(corrupt), "is corrupt"));
+    // Not well-formed XML
+    o.encoding = VtuEncoding::Ascii;
+    text = vtu(m, o);
+    const std::string broken = tempFile("broken.vtu", text.substr(0, text.find("</Cells>")));
+    EXPECT_TRUE(hasSubstr(readError(broken), "XML error"));
+}
+
+TEST(MeshErrors, UnknownFormat) {
+    const std::string path = tempFile("unknown.msh", "hello world\nthis is not a mesh\n");
+    EXPECT_EQ(readError(path), path + ": not a Gmsh, VTK legacy, VTK XML, STL, OBJ or PLY file");
+    const std::string empty = tempFile("empty.vtk", "");
+    EXPECT_EQ(readError(empty), empty + ": not a Gmsh, VTK legacy, VTK XML, STL, OBJ or PLY file (the file is empty)");
+}
+
+TEST(MeshErrors, MissingFile) {
+    const std::string path = tempFile("exists", "") + ".missing";
+    EXPECT_EQ(readError(path), path + ": cannot open the file: no such file");
+}
+
+// Every prefix and many single-byte corruptions of every format: a mesh or a MeshError, nothing else
+TEST(MeshErrors, DamagedFilesNeverCrash) {
+    const TestMesh m = makeTestMesh();
+    VtuOptions zlib;
+    zlib.encoding = VtuEncoding::Base64Zlib;
+    VtuOptions raw;
+    raw.encoding = VtuEncoding::AppendedRaw;
+    const std::vector<std::string> files = {gmsh22(m, false),          gmsh22(m, true),  gmsh41(m, false),
+                                            gmsh41(m, true),           vtkLegacy(m, false, false),
+                                            vtkLegacy(m, true, true),  vtu(m, zlib),     vtu(m, raw)};
+    int errors = 0;
+    for (const std::string& full : files) {
+        for (std::size_t cut = 0; cut < full.size(); cut += 7) {
+            for (int variant = 0; variant < 2; ++variant) {
+                std::string text = variant == 0 ? full.substr(0, cut) : full;
+                if (variant == 1) text[cut] = static_cast<char>(text[cut] ^ 0xff);
+                const std::string path = tempFile("damaged", text);
+                try {
+                    readMesh(path);
+                } catch (const MeshError& e) {
+                    EXPECT_TRUE(startsWith(std::string(e.what()), path + ":"));
+                    ++errors;
+                }
+            }
+        }
+    }
+    EXPECT_GT(errors, 100);
+}
+
+}  // namespace
+}  // namespace soro::mesh
