@@ -13,6 +13,12 @@ namespace soro::mesh::detail {
 
 namespace {
 
+// 1-based line of a byte offset of the XML text
+int lineAt(std::string_view xml, std::ptrdiff_t offset) {
+    const auto at = std::min<std::size_t>(static_cast<std::size_t>(std::max<std::ptrdiff_t>(offset, 0)), xml.size());
+    return 1 + static_cast<int>(std::count(xml.begin(), xml.begin() + at, '\n'));
+}
+
 // File-wide settings of the VTKFile element and the appended data block
 struct XmlFile {
     XmlFile(const std::string& path_, std::string_view xml_) : path(path_), xml(xml_) {}
@@ -27,10 +33,7 @@ struct XmlFile {
     std::vector<std::size_t> quadToByte;  // byte offset of each base64 quad of appendedDecoded
 
     // Line number of an XML node, for messages
-    int lineOf(const pugi::xml_node& node) const {
-        const auto offset = std::min<std::size_t>(static_cast<std::size_t>(std::max<std::ptrdiff_t>(node.offset_debug(), 0)), xml.size());
-        return 1 + static_cast<int>(std::count(xml.begin(), xml.begin() + offset, '\n'));
-    }
+    int lineOf(const pugi::xml_node& node) const { return lineAt(xml, node.offset_debug()); }
     [[noreturn]] void failAt(const pugi::xml_node& node, const std::string& message) const {
         throw MeshError(path + ":" + std::to_string(lineOf(node)) + ": " + message);
     }
@@ -209,9 +212,7 @@ VolumeMesh readVtkXml(std::string_view content, const std::string& path) {
     pugi::xml_document doc;
     const pugi::xml_parse_result parsed = doc.load_buffer(xml.data(), xml.size());
     if (!parsed) {
-        const auto at = std::min<std::size_t>(static_cast<std::size_t>(std::max<std::ptrdiff_t>(parsed.offset, 0)), xml.size());
-        const int line = 1 + static_cast<int>(std::count(xml.begin(), xml.begin() + at, '\n'));
-        throw MeshError(path + ":" + std::to_string(line) + ": XML error: " + parsed.description());
+        throw MeshError(path + ":" + std::to_string(lineAt(xml, parsed.offset)) + ": XML error: " + parsed.description());
     }
     XmlFile file(path, xml);
     const pugi::xml_node root = doc.child("VTKFile");

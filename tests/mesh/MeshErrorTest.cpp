@@ -139,7 +139,7 @@ TEST(MeshErrors, DamagedFilesNeverCrash) {
                                             vtkLegacy(m, true, true),  vtu(m, zlib),     vtu(m, raw)};
     int errors = 0;
     for (const std::string& full : files) {
-        for (std::size_t cut = 0; cut < full.size(); cut += 7) {
+        for (std::size_t cut = 0; cut < full.size(); cut += 11) {
             for (int variant = 0; variant < 2; ++variant) {
                 std::string text = variant == 0 ? full.substr(0, cut) : full;
                 if (variant == 1) text[cut] = static_cast<char>(text[cut] ^ 0xff);

@@ -34,6 +34,7 @@ VtuOptions vtuOptions(VtuEncoding encoding, bool wide = false, bool bigEndian = 
 const std::vector<Variant> volumeVariants = {
     {"gmsh22_ascii", "gmsh-2.2-ascii", [](const TestMesh& m) { return gmsh22(m, false); }},
     {"gmsh22_binary", "gmsh-2.2-binary", [](const TestMesh& m) { return gmsh22(m, true); }},
+    {"gmsh22_binary_swapped", "gmsh-2.2-binary", [](const TestMesh& m) { return gmsh22(m, true, !hostLittle()); }},
     {"gmsh41_ascii", "gmsh-4.1-ascii", [](const TestMesh& m) { return gmsh41(m, false); }},
     {"gmsh41_binary", "gmsh-4.1-binary", [](const TestMesh& m) { return gmsh41(m, true); }},
     {"legacy_ascii", "vtk-legacy-ascii", [](const TestMesh& m) { return vtkLegacy(m, false, false); }},
@@ -145,6 +146,34 @@ TEST(MeshReader, LegacyPolyData) {
     EXPECT_EQ(mesh.format, "vtk-legacy-ascii");
     EXPECT_EQ(mesh.triangles, (std::vector<std::array<int, 3>>{{0, 1, 2}, {0, 2, 3}}));
     EXPECT_EQ(mesh.droppedSummary, "1 polygon, 1 line");
+}
+
+// Gmsh 4.1 parametric nodes carry extra u v w values after x y z
+TEST(MeshReader, Gmsh41ParametricNodes) {
+    const std::string path = tempFile("param.msh",
+                                      "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n2 4 1 4\n"
+                                      "1 1 1 2\n1\n2\n0 0 0 0.5\n1 0 0 0.25\n"
+                                      "2 1 1 2\n3\n4\n0 1 0 0.1 0.2\n0 0 1 0.3 0.4\n$EndNodes\n"
+                                      "$Elements\n1 1 1 1\n3 1 4 1\n1 1 2 3 4\n$EndElements\n");
+    const VolumeMesh mesh = readMesh(path);
+    ASSERT_EQ(mesh.points.size(), 4u);
+    EXPECT_EQ(mesh.points[3], Eigen::Vector3d(0, 0, 1));
+    EXPECT_EQ(mesh.tetrahedra, (std::vector<std::array<int, 4>>{{0, 1, 2, 3}}));
+}
+
+// Several <Piece>s are concatenated, each with its own local node numbering
+TEST(MeshReader, VtuSeveralPieces) {
+    const std::string piece =
+        "<Piece NumberOfPoints=\"4\" NumberOfCells=\"1\"><Points><DataArray type=\"Float64\" "
+        "NumberOfComponents=\"3\" format=\"ascii\">0 0 0 1 0 0 0 1 0 0 0 1</DataArray></Points><Cells>"
+        "<DataArray type=\"Int32\" Name=\"connectivity\">0 1 2 3</DataArray>"
+        "<DataArray type=\"Int32\" Name=\"offsets\">4</DataArray>"
+        "<DataArray type=\"UInt8\" Name=\"types\">10</DataArray></Cells></Piece>";
+    const std::string path = tempFile("pieces.vtu", "<VTKFile type=\"UnstructuredGrid\"><UnstructuredGrid>" + piece +
+                                                        piece + "</UnstructuredGrid></VTKFile>");
+    const VolumeMesh mesh = readMesh(path);
+    EXPECT_EQ(mesh.points.size(), 8u);
+    EXPECT_EQ(mesh.tetrahedra, (std::vector<std::array<int, 4>>{{0, 1, 2, 3}, {4, 5, 6, 7}}));
 }
 
 // The SoftRobots Diamond mesh: a VTK XML file with a .vtk extension (shared reference data)

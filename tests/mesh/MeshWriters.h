@@ -81,21 +81,21 @@ inline void writeFile(const std::string& path, const std::string& bytes) {
 }
 
 // --- Gmsh ---
-inline std::string gmsh22(const TestMesh& m, bool binary) {
+inline std::string gmsh22(const TestMesh& m, bool binary, bool bigEndian = false) {
     std::ostringstream s;
     s.precision(17);
     s << "$MeshFormat\n2.2 " << (binary ? 1 : 0) << " 8\n";
     std::string out = s.str();
     if (binary) {
-        put<std::int32_t>(out, 1);
+        put<std::int32_t>(out, 1, bigEndian);
         out += "\n";
     }
     out += "$EndMeshFormat\n$PhysicalNames\n1\n3 1 \"body\"\n$EndPhysicalNames\n$Nodes\n" +
            std::to_string(m.points.size()) + "\n";
     for (std::size_t i = 0; i < m.points.size(); ++i) {
         if (binary) {
-            put<std::int32_t>(out, static_cast<std::int32_t>(gmshTag(i)));
-            for (double x : m.points[i]) put<double>(out, x);
+            put<std::int32_t>(out, static_cast<std::int32_t>(gmshTag(i)), bigEndian);
+            for (double x : m.points[i]) put<double>(out, x, bigEndian);
         } else {
             std::ostringstream line;
             line.precision(17);
@@ -108,8 +108,8 @@ inline std::string gmsh22(const TestMesh& m, bool binary) {
     for (std::size_t e = 0; e < m.cells.size(); ++e) {
         const TestCell& c = m.cells[e];
         if (binary) {
-            for (int v : {c.gmshType, 1, 2, static_cast<int>(e + 1), 1, 1}) put<std::int32_t>(out, v);
-            for (int n : c.nodes) put<std::int32_t>(out, static_cast<std::int32_t>(gmshTag(n)));
+            for (int v : {c.gmshType, 1, 2, static_cast<int>(e + 1), 1, 1}) put<std::int32_t>(out, v, bigEndian);
+            for (int n : c.nodes) put<std::int32_t>(out, static_cast<std::int32_t>(gmshTag(n)), bigEndian);
         } else {
             out += std::to_string(e + 1) + " " + std::to_string(c.gmshType) + " 2 1 1";
             for (int n : c.nodes) out += " " + std::to_string(gmshTag(n));
