@@ -15,8 +15,9 @@ struct Polar {
     Mat3 R, S, Ginv;
 };
 
-Polar calcPolar(const Mat3& F) {
-    // SVD; flip the smallest singular direction when det(U V^T) < 0 (reflection or inversion)
+// Robust path: SVD; flip the smallest singular direction when det(U V^T) < 0 (reflection or
+// inversion), and drop the singular directions of tr(S) I - S (rotation not unique there).
+Polar calcPolarBySvd(const Mat3& F) {
     Eigen::JacobiSVD<Mat3> svd(F, Eigen::ComputeFullU | Eigen::ComputeFullV);
     Mat3 U = svd.matrixU();
     const Mat3& V = svd.matrixV();
@@ -28,7 +29,7 @@ Polar calcPolar(const Mat3& F) {
     Polar p;
     p.R = U * V.transpose();
     p.S = V * s.asDiagonal() * V.transpose();
-    // tr(S) I - S = V diag(s2+s3, s1+s3, s1+s2) V^T; drop singular directions (rotation not unique)
+    // tr(S) I - S = V diag(s2+s3, s1+s3, s1+s2) V^T
     const double tol = 1e-12 * (std::abs(s(0)) + std::abs(s(1)) + std::abs(s(2)));
     Vec3 ginv;
     for (int i = 0; i < 3; ++i) {
@@ -36,6 +37,32 @@ Polar calcPolar(const Mat3& F) {
         ginv(i) = std::abs(gi) > tol ? 1 / gi : 0;
     }
     p.Ginv = V * ginv.asDiagonal() * V.transpose();
+    return p;
+}
+
+// Fast path for det F > 0: scaled Newton iteration X <- (g X + X^-T / g) / 2, g = (|X^-1| / |X|)^1/2
+// (Higham), quadratically convergent to the rotation of F = R S; S = sym(R^T F). Falls back to the
+// SVD for det F <= 0, ill-conditioned F or no convergence.
+Polar calcPolar(const Mat3& F) {
+    const double detF = F.determinant();
+    const double scale = F.squaredNorm();
+    if (!(detF > 1e-6 * scale * std::sqrt(scale))) return calcPolarBySvd(F);
+    Mat3 X = F;
+    bool converged = false;
+    for (int it = 0; it < 30 && !converged; ++it) {
+        const Mat3 Xinv = X.inverse();
+        const double g = it < 6 ? std::sqrt(std::sqrt(Xinv.squaredNorm() / X.squaredNorm())) : 1.0;
+        const Mat3 next = 0.5 * (g * X + Xinv.transpose() / g);
+        converged = (next - X).squaredNorm() < 1e-28;
+        X = next;
+    }
+    if (!converged) return calcPolarBySvd(F);
+    Polar p;
+    p.R = X;
+    const Mat3 S = X.transpose() * F;
+    p.S = 0.5 * (S + S.transpose());
+    // tr(S) I - S is positive definite here (all singular values > 0)
+    p.Ginv = (p.S.trace() * Mat3::Identity() - p.S).inverse();
     return p;
 }
 
