@@ -73,8 +73,7 @@ double Cursor::real(const char* what) {
 long long Cursor::integer(const char* what) {
     std::string_view t = token(what);
     long long value = 0;
-    if (!parseInteger(t, value))
-        fail(std::string("expected an integer in ") + what + ", got '" + std::string(t) + "'");
+    if (!parseInteger(t, value)) fail(std::string("expected an integer in ") + what + ", got '" + std::string(t) + "'");
     return value;
 }
 
@@ -88,7 +87,9 @@ Cursor Cursor::restOfLine() {
     return rest;
 }
 
-void Cursor::skipLine() { restOfLine(); }
+void Cursor::skipLine() {
+    restOfLine();
+}
 
 void Cursor::expect(std::string_view keyword, const char* what) {
     std::string_view t = token(what);

@@ -48,7 +48,6 @@ public:
     // least `minBytes` of the remaining file. Returns the count; throws if negative or too large.
     std::size_t count(long long n, std::size_t minBytes, const char* what) const;
     std::size_t remaining() const { return text_.size() - pos_; }
-    std::size_t offset() const { return pos_; }
     int line() const { return line_; }
     const std::string& path() const { return *path_; }
     // Throws MeshError "<path>:<line>: <message>" (line omitted once binary data has been read).

@@ -70,9 +70,7 @@ struct GmshInput {
     bool swap = false;
     int sizeBytes = 8;  // binary 4.1: width of size_t fields (the data-size of $MeshFormat)
 
-    long long integer(const char* what) {
-        return binary ? c.binary<std::int32_t>(swap, what) : c.integer(what);
-    }
+    long long integer(const char* what) { return binary ? c.binary<std::int32_t>(swap, what) : c.integer(what); }
     long long size(const char* what) {
         if (!binary) return c.integer(what);
         if (sizeBytes == 4) return c.binary<std::uint32_t>(swap, what);
@@ -108,8 +106,8 @@ public:
             if (info)
                 builder_.drop({info->singular, info->plural});
             else
-                builder_.drop({"element of Gmsh type " + std::to_string(type),
-                               "elements of Gmsh type " + std::to_string(type)});
+                builder_.drop(
+                    {"element of Gmsh type " + std::to_string(type), "elements of Gmsh type " + std::to_string(type)});
             return;
         }
         const std::size_t expected = static_cast<std::size_t>(info->nodes);
@@ -227,7 +225,8 @@ void readNodes41(GmshInput& in, GmshMesh& out) {
         in.integer("$Nodes");
         const long long parametric = in.integer("$Nodes");
         const std::size_t count = in.c.count(in.size("$Nodes"), in.minBytes(in.sizeBytes + 24, 4), "nodes");
-        if (count > numNodes - total) in.c.fail("$Nodes blocks hold more than the announced " + std::to_string(numNodes) + " nodes");
+        if (count > numNodes - total)
+            in.c.fail("$Nodes blocks hold more than the announced " + std::to_string(numNodes) + " nodes");
         const long long extra = parametric ? std::max(0LL, std::min(dim, 3LL)) : 0;
         // All tags of the block first, then all coordinates
         tags.resize(count);
@@ -241,7 +240,8 @@ void readNodes41(GmshInput& in, GmshMesh& out) {
         total += count;
     }
     if (total != numNodes)
-        in.c.fail("$Nodes announces " + std::to_string(numNodes) + " nodes but its blocks hold " + std::to_string(total));
+        in.c.fail("$Nodes announces " + std::to_string(numNodes) + " nodes but its blocks hold " +
+                  std::to_string(total));
 }
 
 // Format 4.1 $Elements: "numBlocks numElements minTag maxTag", then per entity block
@@ -261,8 +261,10 @@ void readElements41(GmshInput& in, GmshMesh& out) {
         const long long type = in.integer("$Elements");
         const GmshType* info = findType(type);
         const std::size_t perElement = info ? 1 + info->nodes : 2;
-        const std::size_t count = in.c.count(in.size("$Elements"), in.minBytes(in.sizeBytes * perElement, perElement), "elements");
-        if (count > numElements - total) in.c.fail("$Elements blocks hold more than the announced " + std::to_string(numElements) + " elements");
+        const std::size_t count =
+            in.c.count(in.size("$Elements"), in.minBytes(in.sizeBytes * perElement, perElement), "elements");
+        if (count > numElements - total)
+            in.c.fail("$Elements blocks hold more than the announced " + std::to_string(numElements) + " elements");
         if (in.binary && !info) in.c.fail("element type " + std::to_string(type) + " is not supported in binary files");
         for (std::size_t i = 0; i < count; ++i) {
             if (in.binary) {

@@ -23,10 +23,8 @@ void checkNodeIndices(const std::vector<std::array<int, N>>& cells, std::size_t 
                                std::to_string(numPoints) + " points");
 }
 
-template void checkNodeIndices<3>(const std::vector<std::array<int, 3>>&, std::size_t, const char*,
-                                  const std::string&);
-template void checkNodeIndices<4>(const std::vector<std::array<int, 4>>&, std::size_t, const char*,
-                                  const std::string&);
+template void checkNodeIndices<3>(const std::vector<std::array<int, 3>>&, std::size_t, const char*, const std::string&);
+template void checkNodeIndices<4>(const std::vector<std::array<int, 4>>&, std::size_t, const char*, const std::string&);
 
 MeshBuilder::MeshBuilder(std::string path, std::string format) : path_(std::move(path)) {
     mesh_.format = std::move(format);

@@ -38,7 +38,9 @@ std::string loadFile(const std::string& path) {
     return bytes.str();
 }
 
-bool startsWith(std::string_view s, std::string_view prefix) { return s.substr(0, prefix.size()) == prefix; }
+bool startsWith(std::string_view s, std::string_view prefix) {
+    return s.substr(0, prefix.size()) == prefix;
+}
 
 // OBJ has no signature: accept text whose first significant lines are all OBJ statements
 bool looksLikeObj(std::string_view text) {
@@ -92,13 +94,20 @@ Format sniff(std::string_view content) {
 VolumeMesh readMesh(const std::string& path) {
     const std::string content = loadFile(path);
     switch (sniff(content)) {
-    case Format::Gmsh: return detail::readGmsh(content, path);
-    case Format::VtkLegacy: return detail::readVtkLegacy(content, path);
-    case Format::VtkXml: return detail::readVtkXml(content, path);
-    case Format::Stl: return detail::readSurface(content, path, "stl");
-    case Format::Ply: return detail::readSurface(content, path, "ply");
-    case Format::Obj: return detail::readSurface(content, path, "obj");
-    case Format::Unknown: break;
+    case Format::Gmsh:
+        return detail::readGmsh(content, path);
+    case Format::VtkLegacy:
+        return detail::readVtkLegacy(content, path);
+    case Format::VtkXml:
+        return detail::readVtkXml(content, path);
+    case Format::Stl:
+        return detail::readSurface(content, path, "stl");
+    case Format::Ply:
+        return detail::readSurface(content, path, "ply");
+    case Format::Obj:
+        return detail::readSurface(content, path, "obj");
+    case Format::Unknown:
+        break;
     }
     fail(path, std::string("not a Gmsh, VTK legacy, VTK XML, STL, OBJ or PLY file") +
                    (content.empty() ? " (the file is empty)" : ""));
@@ -110,7 +119,8 @@ ValidationReport validateMesh(VolumeMesh& mesh, const std::string& path, bool re
     for (std::size_t i = 0; i < mesh.points.size(); ++i) {
         const Eigen::Vector3d& p = mesh.points[i];
         if (!p.allFinite()) {
-            std::snprintf(buffer, sizeof buffer, "point %zu has a non-finite coordinate (%g %g %g)", i, p.x(), p.y(), p.z());
+            std::snprintf(buffer, sizeof buffer, "point %zu has a non-finite coordinate (%g %g %g)", i, p.x(), p.y(),
+                          p.z());
             fail(path, buffer);
         }
     }
@@ -124,18 +134,21 @@ ValidationReport validateMesh(VolumeMesh& mesh, const std::string& path, bool re
         const Eigen::Vector3d a = mesh.points[t[1]] - p0, b = mesh.points[t[2]] - p0, c = mesh.points[t[3]] - p0;
         // Signed volume and longest edge
         const double volume = a.dot(b.cross(c)) / 6.0;
-        const double longest = std::sqrt(std::max({a.squaredNorm(), b.squaredNorm(), c.squaredNorm(),
-                                                   (b - a).squaredNorm(), (c - a).squaredNorm(), (c - b).squaredNorm()}));
+        const double longest =
+            std::sqrt(std::max({a.squaredNorm(), b.squaredNorm(), c.squaredNorm(), (b - a).squaredNorm(),
+                                (c - a).squaredNorm(), (c - b).squaredNorm()}));
         const std::string name = "tetrahedron " + std::to_string(e) + " (nodes " + std::to_string(t[0]) + " " +
                                  std::to_string(t[1]) + " " + std::to_string(t[2]) + " " + std::to_string(t[3]) + ")";
         // Degenerate: always an error; inverted: an error unless reorienting
         if (std::abs(volume) <= 1e-12 * longest * longest * longest) {
-            std::snprintf(buffer, sizeof buffer, " is degenerate (volume %g mm^3, longest edge %g mm)", volume, longest);
+            std::snprintf(buffer, sizeof buffer, " is degenerate (volume %g mm^3, longest edge %g mm)", volume,
+                          longest);
             fail(path, name + buffer);
         }
         if (volume < 0) {
             if (!reorient) {
-                std::snprintf(buffer, sizeof buffer, " is inverted (volume %g mm^3); set reorient=\"true\" to fix it", volume);
+                std::snprintf(buffer, sizeof buffer, " is inverted (volume %g mm^3); set reorient=\"true\" to fix it",
+                              volume);
                 fail(path, name + buffer);
             }
             std::swap(t[2], t[3]);
@@ -150,10 +163,10 @@ void transformPoints(std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d
     // R = Rz Ry Rx: rotations about the fixed x, then y, then z axes
     constexpr double pi = 3.14159265358979323846;
     const Eigen::Vector3d r = rotationDeg * (pi / 180.0);
-    const Eigen::Matrix3d rotation = (Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) *
-                                      Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
-                                      Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()))
-                                         .toRotationMatrix();
+    const Eigen::Matrix3d rotation =
+        (Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
     for (Eigen::Vector3d& p : points) p = rotation * scale.cwiseProduct(p) + translation;
 }
 

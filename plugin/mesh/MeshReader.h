@@ -17,7 +17,7 @@
 namespace soro::mesh {
 
 struct VolumeMesh {
-    std::vector<Eigen::Vector3d> points;        // file order, mm
+    std::vector<Eigen::Vector3d> points;         // file order, mm
     std::vector<std::array<int, 4>> tetrahedra;  // 0-based indices into points, file order
     std::vector<std::array<int, 3>> triangles;   // surface triangles found in the file (may be empty)
     std::string format;                          // e.g. "gmsh-2.2-ascii", "vtu-base64-zlib", "stl"

@@ -3,18 +3,17 @@
 #include "mesh/Cursor.h"
 #include "mesh/MeshBuilder.h"
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/Importer.hpp>
 
 namespace soro::mesh::detail {
 
 VolumeMesh readSurface(std::string_view content, const std::string& path, const std::string& format) {
     // Let assimp parse the bytes, telling it the sniffed format
     Assimp::Importer importer;
-    const aiScene* scene = importer.ReadFileFromMemory(content.data(), content.size(),
-                                                       aiProcess_Triangulate | aiProcess_JoinIdenticalVertices,
-                                                       format.c_str());
+    const aiScene* scene = importer.ReadFileFromMemory(
+        content.data(), content.size(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices, format.c_str());
     if (!scene) fail(path, "cannot read the " + format + " file: " + importer.GetErrorString());
 
     // Concatenate the meshes: vertices, then the triangles; points and lines are dropped

@@ -7,24 +7,42 @@ namespace soro::mesh::detail {
 // Name of a dropped VTK cell type, for the summary
 static CellName vtkCellName(long long type) {
     switch (type) {
-    case 1: return {"vertex", "vertices"};
-    case 2: return {"poly-vertex", "poly-vertices"};
-    case 3: return {"line", "lines"};
-    case 4: return {"polyline", "polylines"};
-    case 6: return {"triangle strip", "triangle strips"};
-    case 7: return {"polygon", "polygons"};
-    case 8: return {"pixel", "pixels"};
-    case 9: return {"quad", "quads"};
-    case 11: return {"voxel", "voxels"};
-    case 12: return {"hexahedron", "hexahedra"};
-    case 13: return {"wedge", "wedges"};
-    case 14: return {"pyramid", "pyramids"};
-    case 21: return {"quadratic edge", "quadratic edges"};
-    case 22: return {"quadratic triangle", "quadratic triangles"};
-    case 23: return {"quadratic quad", "quadratic quads"};
-    case 24: return {"quadratic tetrahedron", "quadratic tetrahedra"};
-    case 25: return {"quadratic hexahedron", "quadratic hexahedra"};
-    case 42: return {"polyhedron", "polyhedra"};
+    case 1:
+        return {"vertex", "vertices"};
+    case 2:
+        return {"poly-vertex", "poly-vertices"};
+    case 3:
+        return {"line", "lines"};
+    case 4:
+        return {"polyline", "polylines"};
+    case 6:
+        return {"triangle strip", "triangle strips"};
+    case 7:
+        return {"polygon", "polygons"};
+    case 8:
+        return {"pixel", "pixels"};
+    case 9:
+        return {"quad", "quads"};
+    case 11:
+        return {"voxel", "voxels"};
+    case 12:
+        return {"hexahedron", "hexahedra"};
+    case 13:
+        return {"wedge", "wedges"};
+    case 14:
+        return {"pyramid", "pyramids"};
+    case 21:
+        return {"quadratic edge", "quadratic edges"};
+    case 22:
+        return {"quadratic triangle", "quadratic triangles"};
+    case 23:
+        return {"quadratic quad", "quadratic quads"};
+    case 24:
+        return {"quadratic tetrahedron", "quadratic tetrahedra"};
+    case 25:
+        return {"quadratic hexahedron", "quadratic hexahedra"};
+    case 42:
+        return {"polyhedron", "polyhedra"};
     default:
         return {"cell of VTK type " + std::to_string(type), "cells of VTK type " + std::to_string(type)};
     }

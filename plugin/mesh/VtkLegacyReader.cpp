@@ -132,8 +132,9 @@ VolumeMesh readVtkLegacy(std::string_view content, const std::string& path) {
         } else if (!polyData && equalsIgnoreCase(keyword, "CELL_TYPES")) {
             const long long n = c.integer("CELL_TYPES");
             cellTypes = readValues<long long>(in, n, ScalarType::Int32, "CELL_TYPES");
-        } else if (polyData && (equalsIgnoreCase(keyword, "POLYGONS") || equalsIgnoreCase(keyword, "LINES") ||
-                                equalsIgnoreCase(keyword, "VERTICES") || equalsIgnoreCase(keyword, "TRIANGLE_STRIPS"))) {
+        } else if (polyData &&
+                   (equalsIgnoreCase(keyword, "POLYGONS") || equalsIgnoreCase(keyword, "LINES") ||
+                    equalsIgnoreCase(keyword, "VERTICES") || equalsIgnoreCase(keyword, "TRIANGLE_STRIPS"))) {
             blocks.push_back(readCellBlock(in, std::string(keyword).c_str()));
             assignPolyDataTypes(blocks.back(), keyword);
         } else if (equalsIgnoreCase(keyword, "METADATA")) {

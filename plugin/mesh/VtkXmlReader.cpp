@@ -3,8 +3,8 @@
 #include "mesh/Cursor.h"
 #include "mesh/VtkCells.h"
 
-#include <pugixml.hpp>
 #include <zlib.h>
+#include <pugixml.hpp>
 
 #include <algorithm>
 #include <cstdint>
@@ -27,9 +27,9 @@ struct XmlFile {
     bool swap = false;     // file byte order differs from the host's
     int headerBytes = 4;   // UInt32 or UInt64 size headers
     bool zlib = false;
-    std::string_view appended;       // AppendedData after the '_' marker
+    std::string_view appended;  // AppendedData after the '_' marker
     bool appendedBase64 = false;
-    std::string appendedDecoded;     // base64 AppendedData decoded once
+    std::string appendedDecoded;          // base64 AppendedData decoded once
     std::vector<std::size_t> quadToByte;  // byte offset of each base64 quad of appendedDecoded
 
     // Line number of an XML node, for messages
@@ -87,20 +87,23 @@ std::string unpackBlock(std::string_view block, const XmlFile& file, const char*
     Cursor c(block, file.path);
     if (!file.zlib) {
         const std::uint64_t n = readHeader(c, file, what);
-        if (n > c.remaining()) c.fail(std::string(what) + ": the block announces " + std::to_string(n) + " bytes but only " + std::to_string(c.remaining()) + " remain");
+        if (n > c.remaining())
+            c.fail(std::string(what) + ": the block announces " + std::to_string(n) + " bytes but only " +
+                   std::to_string(c.remaining()) + " remain");
         return std::string(c.bytes(n, what));
     }
     // Compression header, checked against the bytes present before anything is allocated
     const std::uint64_t numBlocks = readHeader(c, file, what);
     const std::uint64_t blockSize = readHeader(c, file, what);
     const std::uint64_t lastSize = readHeader(c, file, what);
-    c.count(static_cast<long long>(std::min<std::uint64_t>(numBlocks, 1ULL << 62)), file.headerBytes, "compressed blocks");
+    c.count(static_cast<long long>(std::min<std::uint64_t>(numBlocks, 1ULL << 62)), file.headerBytes,
+            "compressed blocks");
     std::vector<std::uint64_t> compressed(numBlocks);
     std::uint64_t totalCompressed = 0;
     for (auto& size : compressed) totalCompressed += size = readHeader(c, file, what);
     if (totalCompressed > c.remaining())
-        c.fail(std::string(what) + ": the compressed blocks need " + std::to_string(totalCompressed) + " bytes but only " +
-               std::to_string(c.remaining()) + " remain");
+        c.fail(std::string(what) + ": the compressed blocks need " + std::to_string(totalCompressed) +
+               " bytes but only " + std::to_string(c.remaining()) + " remain");
     const std::uint64_t last = lastSize == 0 ? blockSize : lastSize;
     const std::uint64_t rawSize = numBlocks == 0 ? 0 : (numBlocks - 1) * blockSize + last;
     // zlib cannot expand data by more than about 1032:1
@@ -161,7 +164,8 @@ std::vector<T> readDataArray(XmlFile& file, const pugi::xml_node& array, const c
         if (file.appendedBase64) {
             if (offset < 0 || offset % 4 != 0 || static_cast<std::size_t>(offset / 4) >= file.quadToByte.size())
                 file.failAt(array, what + ": bad appended offset " + std::to_string(offset));
-            raw = unpackBlock(std::string_view(file.appendedDecoded).substr(file.quadToByte[offset / 4]), file, what.c_str());
+            raw = unpackBlock(std::string_view(file.appendedDecoded).substr(file.quadToByte[offset / 4]), file,
+                              what.c_str());
         } else {
             if (offset < 0 || static_cast<std::size_t>(offset) >= file.appended.size())
                 file.failAt(array, what + ": bad appended offset " + std::to_string(offset));
@@ -176,18 +180,23 @@ std::vector<T> readDataArray(XmlFile& file, const pugi::xml_node& array, const c
     return values;
 }
 
-// The DataArray child of `parent` named `name` (or the first one if name is null)
-pugi::xml_node findArray(const XmlFile& file, const pugi::xml_node& parent, const char* name) {
+// The DataArray of <holder><parentName> named `name` (the first one if `name` is null)
+pugi::xml_node findArray(const XmlFile& file, const pugi::xml_node& holder, const char* parentName, const char* name) {
+    const pugi::xml_node parent = holder.child(parentName);
+    if (!parent) file.failAt(holder, std::string("<") + holder.name() + "> has no <" + parentName + ">");
     for (pugi::xml_node a : parent.children("DataArray"))
         if (!name || std::string_view(a.attribute("Name").as_string()) == name) return a;
-    file.failAt(parent, std::string("<") + parent.name() + "> has no DataArray" + (name ? std::string(" Name=\"") + name + "\"" : ""));
+    file.failAt(parent, std::string("<") + parent.name() + "> has no DataArray" +
+                            (name ? std::string(" Name=\"") + name + "\"" : ""));
 }
 
 // "vtu-ascii", "vtu-base64", "vtu-appended-raw", ... from the points array, plus "-zlib"
 std::string formatName(const XmlFile& file, const pugi::xml_node& points) {
     const std::string format = points.attribute("format").as_string("ascii");
     if (format == "ascii") return "vtu-ascii";
-    std::string name = format == "binary" ? "vtu-base64" : file.appendedBase64 ? "vtu-appended-base64" : "vtu-appended-raw";
+    std::string name = format == "binary"    ? "vtu-base64"
+                       : file.appendedBase64 ? "vtu-appended-base64"
+                                             : "vtu-appended-raw";
     return file.zlib ? name + "-zlib" : name;
 }
 
@@ -212,20 +221,24 @@ VolumeMesh readVtkXml(std::string_view content, const std::string& path) {
     pugi::xml_document doc;
     const pugi::xml_parse_result parsed = doc.load_buffer(xml.data(), xml.size());
     if (!parsed) {
-        throw MeshError(path + ":" + std::to_string(lineAt(xml, parsed.offset)) + ": XML error: " + parsed.description());
+        throw MeshError(path + ":" + std::to_string(lineAt(xml, parsed.offset)) +
+                        ": XML error: " + parsed.description());
     }
     XmlFile file(path, xml);
     const pugi::xml_node root = doc.child("VTKFile");
     if (!root) fail(path, "no <VTKFile> element");
     const std::string type = root.attribute("type").as_string();
-    if (type != "UnstructuredGrid") file.failAt(root, "VTK XML type '" + type + "' is not supported (expected UnstructuredGrid)");
+    if (type != "UnstructuredGrid")
+        file.failAt(root, "VTK XML type '" + type + "' is not supported (expected UnstructuredGrid)");
 
     // File-wide attributes: byte order, header type, compressor, appended encoding
     const std::string byteOrder = root.attribute("byte_order").as_string("LittleEndian");
-    if (byteOrder != "LittleEndian" && byteOrder != "BigEndian") file.failAt(root, "unknown byte_order '" + byteOrder + "'");
+    if (byteOrder != "LittleEndian" && byteOrder != "BigEndian")
+        file.failAt(root, "unknown byte_order '" + byteOrder + "'");
     file.swap = (byteOrder == "LittleEndian") != hostIsLittleEndian();
     const std::string headerType = root.attribute("header_type").as_string("UInt32");
-    if (headerType != "UInt32" && headerType != "UInt64") file.failAt(root, "unsupported header_type '" + headerType + "'");
+    if (headerType != "UInt32" && headerType != "UInt64")
+        file.failAt(root, "unsupported header_type '" + headerType + "'");
     file.headerBytes = headerType == "UInt64" ? 8 : 4;
     const std::string compressor = root.attribute("compressor").as_string();
     if (!compressor.empty() && compressor != "vtkZLibDataCompressor")
@@ -233,7 +246,8 @@ VolumeMesh readVtkXml(std::string_view content, const std::string& path) {
     file.zlib = !compressor.empty();
     if (const pugi::xml_node data = root.child("AppendedData")) {
         const std::string encoding = data.attribute("encoding").as_string("raw");
-        if (encoding != "raw" && encoding != "base64") file.failAt(data, "unknown AppendedData encoding '" + encoding + "'");
+        if (encoding != "raw" && encoding != "base64")
+            file.failAt(data, "unknown AppendedData encoding '" + encoding + "'");
         file.appendedBase64 = encoding == "base64";
         if (file.appendedBase64 && !decodeBase64(appended, file.appendedDecoded, &file.quadToByte))
             file.failAt(data, "invalid base64 in AppendedData");
@@ -242,7 +256,7 @@ VolumeMesh readVtkXml(std::string_view content, const std::string& path) {
 
     const pugi::xml_node grid = root.child("UnstructuredGrid");
     if (!grid || !grid.child("Piece")) file.failAt(root, "no <UnstructuredGrid><Piece>");
-    MeshBuilder builder(path, formatName(file, findArray(file, grid.child("Piece").child("Points"), nullptr)));
+    MeshBuilder builder(path, formatName(file, findArray(file, grid.child("Piece"), "Points", nullptr)));
     VolumeMesh& mesh = builder.mesh();
 
     for (pugi::xml_node piece : grid.children("Piece")) {
@@ -250,7 +264,7 @@ VolumeMesh readVtkXml(std::string_view content, const std::string& path) {
         const long long numPoints = piece.attribute("NumberOfPoints").as_llong(-1);
         const long long numCells = piece.attribute("NumberOfCells").as_llong(-1);
         if (numPoints < 0 || numCells < 0) file.failAt(piece, "<Piece> needs NumberOfPoints and NumberOfCells");
-        const pugi::xml_node pointsArray = findArray(file, piece.child("Points"), nullptr);
+        const pugi::xml_node pointsArray = findArray(file, piece, "Points", nullptr);
         const std::vector<double> xyz = readDataArray<double>(file, pointsArray, "Points");
         if (xyz.size() != 3 * static_cast<unsigned long long>(numPoints))
             file.failAt(pointsArray, "Points holds " + std::to_string(xyz.size()) + " values, expected 3 x " +
@@ -261,19 +275,21 @@ VolumeMesh readVtkXml(std::string_view content, const std::string& path) {
         // Cells: connectivity, end offsets, types
         const pugi::xml_node cellsNode = piece.child("Cells");
         if (!cellsNode) {
-            if (numCells > 0) file.failAt(piece, "<Piece> has NumberOfCells=" + std::to_string(numCells) + " but no <Cells>");
+            if (numCells > 0)
+                file.failAt(piece, "<Piece> has NumberOfCells=" + std::to_string(numCells) + " but no <Cells>");
             continue;
         }
         VtkCellArrays cells;
-        cells.connectivity = readDataArray<long long>(file, findArray(file, cellsNode, "connectivity"), "connectivity");
-        const pugi::xml_node offsetsArray = findArray(file, cellsNode, "offsets");
+        cells.connectivity =
+            readDataArray<long long>(file, findArray(file, piece, "Cells", "connectivity"), "connectivity");
+        const pugi::xml_node offsetsArray = findArray(file, piece, "Cells", "offsets");
         std::vector<long long> ends = readDataArray<long long>(file, offsetsArray, "offsets");
-        const pugi::xml_node typesArray = findArray(file, cellsNode, "types");
+        const pugi::xml_node typesArray = findArray(file, piece, "Cells", "types");
         cells.types = readDataArray<long long>(file, typesArray, "types");
         if (ends.size() != static_cast<unsigned long long>(numCells) || cells.types.size() != ends.size())
             file.failAt(cellsNode, "NumberOfCells is " + std::to_string(numCells) + " but offsets has " +
-                                       std::to_string(ends.size()) + " and types " + std::to_string(cells.types.size()) +
-                                       " values");
+                                       std::to_string(ends.size()) + " and types " +
+                                       std::to_string(cells.types.size()) + " values");
         cells.offsets.reserve(ends.size() + 1);
         cells.offsets.push_back(0);
         cells.offsets.insert(cells.offsets.end(), ends.begin(), ends.end());

@@ -24,8 +24,10 @@ std::string readError(const std::string& path) {
 
 // A small Gmsh 2.2 file with one tetrahedron on line 13; `line13` and `line7` replace those lines
 std::string gmshFile(const std::string& line7 = "20 1 0 0", const std::string& line13 = "1 4 2 0 1 10 20 30 40") {
-    return "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n4\n10 0 0 0\n" + line7 + "\n30 0 1 0\n40 0 0 1\n"
-           "$EndNodes\n$Elements\n1\n" + line13 + "\n$EndElements\n";
+    return "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n4\n10 0 0 0\n" + line7 +
+           "\n30 0 1 0\n40 0 0 1\n"
+           "$EndNodes\n$Elements\n1\n" +
+           line13 + "\n$EndElements\n";
 }
 
 TEST(MeshErrors, GmshReferenceFileReads) {
@@ -68,8 +70,9 @@ TEST(MeshErrors, HostileCountIsRejectedBeforeAllocating) {
     text.replace(text.find("$Nodes\n4"), 8, "$Nodes\n4000000000000");
     const std::string path = tempFile("hostile.msh", text);
     EXPECT_TRUE(hasSubstr(readError(path), "announces 4000000000000 nodes but only"));
-    const std::string vtk = tempFile("hostile.vtk", "# vtk DataFile Version 3.0\nx\nBINARY\nDATASET UNSTRUCTURED_GRID\n"
-                                                    "POINTS 100000000000 float\n\x01\x02");
+    const std::string vtk = tempFile("hostile.vtk",
+                                     "# vtk DataFile Version 3.0\nx\nBINARY\nDATASET UNSTRUCTURED_GRID\n"
+                                     "POINTS 100000000000 float\n\x01\x02");
     EXPECT_TRUE(hasSubstr(readError(vtk), "announces 100000000000 points but only"));
 }
 
@@ -84,9 +87,10 @@ TEST(MeshErrors, TruncatedBinaryFiles) {
 }
 
 TEST(MeshErrors, LegacyIndexOutOfRange) {
-    const std::string path = tempFile("range.vtk", "# vtk DataFile Version 3.0\nx\nASCII\nDATASET UNSTRUCTURED_GRID\n"
-                                                   "POINTS 4 float\n0 0 0 1 0 0 0 1 0 0 0 1\n"
-                                                   "CELLS 1 5\n4 0 1 2 99\nCELL_TYPES 1\n10\n");
+    const std::string path = tempFile("range.vtk",
+                                      "# vtk DataFile Version 3.0\nx\nASCII\nDATASET UNSTRUCTURED_GRID\n"
+                                      "POINTS 4 float\n0 0 0 1 0 0 0 1 0 0 0 1\n"
+                                      "CELLS 1 5\n4 0 1 2 99\nCELL_TYPES 1\n10\n");
     EXPECT_EQ(readError(path), path + ": cell 0 refers to point 99, but the file has 4 points");
 }
 
@@ -134,9 +138,9 @@ TEST(MeshErrors, DamagedFilesNeverCrash) {
     zlib.encoding = VtuEncoding::Base64Zlib;
     VtuOptions raw;
     raw.encoding = VtuEncoding::AppendedRaw;
-    const std::vector<std::string> files = {gmsh22(m, false),          gmsh22(m, true),  gmsh41(m, false),
-                                            gmsh41(m, true),           vtkLegacy(m, false, false),
-                                            vtkLegacy(m, true, true),  vtu(m, zlib),     vtu(m, raw)};
+    const std::vector<std::string> files = {
+        gmsh22(m, false),           gmsh22(m, true),          gmsh41(m, false), gmsh41(m, true),
+        vtkLegacy(m, false, false), vtkLegacy(m, true, true), vtu(m, zlib),     vtu(m, raw)};
     int errors = 0;
     for (const std::string& full : files) {
         for (std::size_t cut = 0; cut < full.size(); cut += 11) {

@@ -20,7 +20,9 @@ struct Variant {
     std::function<std::string(const TestMesh&)> write;
 };
 
-std::ostream& operator<<(std::ostream& os, const Variant& v) { return os << v.name; }
+std::ostream& operator<<(std::ostream& os, const Variant& v) {
+    return os << v.name;
+}
 
 VtuOptions vtuOptions(VtuEncoding encoding, bool wide = false, bool bigEndian = false, bool joint = false) {
     VtuOptions o;
@@ -46,10 +48,12 @@ const std::vector<Variant> volumeVariants = {
     {"vtu_base64", "vtu-base64", [](const TestMesh& m) { return vtu(m, vtuOptions(VtuEncoding::Base64)); }},
     {"vtu_base64_joint_wide_big", "vtu-base64",
      [](const TestMesh& m) { return vtu(m, vtuOptions(VtuEncoding::Base64, true, true, true)); }},
-    {"vtu_base64_zlib", "vtu-base64-zlib", [](const TestMesh& m) { return vtu(m, vtuOptions(VtuEncoding::Base64Zlib)); }},
+    {"vtu_base64_zlib", "vtu-base64-zlib",
+     [](const TestMesh& m) { return vtu(m, vtuOptions(VtuEncoding::Base64Zlib)); }},
     {"vtu_base64_zlib_wide_big", "vtu-base64-zlib",
      [](const TestMesh& m) { return vtu(m, vtuOptions(VtuEncoding::Base64Zlib, true, true)); }},
-    {"vtu_appended_raw", "vtu-appended-raw", [](const TestMesh& m) { return vtu(m, vtuOptions(VtuEncoding::AppendedRaw, true)); }},
+    {"vtu_appended_raw", "vtu-appended-raw",
+     [](const TestMesh& m) { return vtu(m, vtuOptions(VtuEncoding::AppendedRaw, true)); }},
     {"vtu_appended_raw_zlib", "vtu-appended-raw-zlib",
      [](const TestMesh& m) { return vtu(m, vtuOptions(VtuEncoding::AppendedRawZlib)); }},
     {"vtu_appended_base64", "vtu-appended-base64",
@@ -108,7 +112,8 @@ TEST_P(SurfaceFormats, ReadTheBoxSurface) {
     EXPECT_TRUE(mesh.tetrahedra.empty());
     EXPECT_EQ(mesh.points.size(), 8u);
     std::set<Corners> expected, read;
-    for (const auto& t : boxSurface()) expected.insert(canonical({box.points[t[0]], box.points[t[1]], box.points[t[2]]}));
+    for (const auto& t : boxSurface())
+        expected.insert(canonical({box.points[t[0]], box.points[t[1]], box.points[t[2]]}));
     for (const auto& t : mesh.triangles) {
         Corners c;
         for (int k = 0; k < 3; ++k) c[k] = {mesh.points[t[k]].x(), mesh.points[t[k]].y(), mesh.points[t[k]].z()};

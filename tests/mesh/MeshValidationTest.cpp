@@ -13,7 +13,9 @@ namespace {
 using namespace soro::mesh::testing;
 
 // The test mesh as read from its legacy ASCII form
-VolumeMesh testMesh() { return readMesh(tempFile("valid.vtk", vtkLegacy(makeTestMesh(), false, false))); }
+VolumeMesh testMesh() {
+    return readMesh(tempFile("valid.vtk", vtkLegacy(makeTestMesh(), false, false)));
+}
 
 std::string validateError(VolumeMesh mesh, bool reorient = false) {
     try {
@@ -34,8 +36,9 @@ TEST(Validation, InvertedTetrahedronIsAnErrorUnlessReoriented) {
     VolumeMesh mesh = testMesh();
     ASSERT_EQ(mesh.tetrahedra[3], (std::array<int, 4>{0, 1, 7, 5}));
     std::swap(mesh.tetrahedra[3][1], mesh.tetrahedra[3][2]);  // 0 7 1 5: inverted
-    EXPECT_EQ(validateError(mesh),
-              "beam.msh: tetrahedron 3 (nodes 0 7 1 5) is inverted (volume -0.375 mm^3); set reorient=\"true\" to fix it");
+    EXPECT_EQ(
+        validateError(mesh),
+        "beam.msh: tetrahedron 3 (nodes 0 7 1 5) is inverted (volume -0.375 mm^3); set reorient=\"true\" to fix it");
     const ValidationReport report = validateMesh(mesh, "beam.msh", true);
     EXPECT_EQ(report.reoriented, 1);
     EXPECT_EQ(mesh.tetrahedra[3], (std::array<int, 4>{0, 7, 5, 1}));
@@ -53,9 +56,10 @@ TEST(Validation, DegenerateTetrahedronIsAlwaysAnError) {
 }
 
 TEST(Validation, NonFiniteCoordinate) {
-    const std::string path = tempFile("nan.vtk", "# vtk DataFile Version 3.0\nx\nASCII\nDATASET UNSTRUCTURED_GRID\n"
-                                                 "POINTS 4 double\n0 0 0\nnan 0 0\n0 1 0\n0 0 inf\n"
-                                                 "CELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n10\n");
+    const std::string path = tempFile("nan.vtk",
+                                      "# vtk DataFile Version 3.0\nx\nASCII\nDATASET UNSTRUCTURED_GRID\n"
+                                      "POINTS 4 double\n0 0 0\nnan 0 0\n0 1 0\n0 0 inf\n"
+                                      "CELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n10\n");
     VolumeMesh mesh = readMesh(path);
     try {
         validateMesh(mesh, path, false);
@@ -69,7 +73,8 @@ TEST(Validation, IndexOutOfRange) {
     VolumeMesh mesh;
     mesh.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
     mesh.tetrahedra = {{0, 1, 2, 3}, {0, 1, 2, 9}};
-    EXPECT_EQ(validateError(mesh), "beam.msh: tetrahedron 1 (nodes 0 1 2 9) refers to node 9, but the mesh has 4 points");
+    EXPECT_EQ(validateError(mesh),
+              "beam.msh: tetrahedron 1 (nodes 0 1 2 9) refers to node 9, but the mesh has 4 points");
 }
 
 // 90 degrees about x maps (x, y, z) to (x, -z, y)

@@ -35,9 +35,15 @@ inline TestMesh makeTestMesh() {
             for (int i = 0; i < 2; ++i) m.points.push_back({2.0 * i + 0.5, 1.5 * j - 1.0, 0.75 * k + 0.25});
     auto tet = [](int a, int b, int c, int d) { return TestCell{10, 4, {a, b, c, d}}; };
     auto tri = [](int a, int b, int c) { return TestCell{5, 2, {a, b, c}}; };
-    m.cells = {tet(0, 1, 3, 7), tet(0, 2, 6, 7), tri(0, 2, 1),
-               tet(0, 4, 5, 7), TestCell{3, 1, {0, 7}}, tet(0, 1, 7, 5),
-               TestCell{12, 5, {0, 1, 3, 2, 4, 5, 7, 6}}, tet(0, 2, 7, 3), tri(1, 2, 3),
+    m.cells = {tet(0, 1, 3, 7),
+               tet(0, 2, 6, 7),
+               tri(0, 2, 1),
+               tet(0, 4, 5, 7),
+               TestCell{3, 1, {0, 7}},
+               tet(0, 1, 7, 5),
+               TestCell{12, 5, {0, 1, 3, 2, 4, 5, 7, 6}},
+               tet(0, 2, 7, 3),
+               tri(1, 2, 3),
                tet(0, 4, 7, 6)};
     return m;
 }
@@ -69,8 +75,7 @@ inline std::string base64(const std::string& bytes) {
     for (std::size_t i = 0; i < bytes.size(); i += 3) {
         const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
         std::uint32_t v = 0;
-        for (std::size_t k = 0; k < 3; ++k)
-            v = (v << 8) | (k < n ? static_cast<unsigned char>(bytes[i + k]) : 0);
+        for (std::size_t k = 0; k < 3; ++k) v = (v << 8) | (k < n ? static_cast<unsigned char>(bytes[i + k]) : 0);
         for (std::size_t k = 0; k < 4; ++k) out += k <= n ? abc[(v >> (18 - 6 * k)) & 63] : '=';
     }
     return out;
@@ -130,7 +135,9 @@ inline std::string gmsh41(const TestMesh& m, bool binary) {
     auto sz = [&](std::size_t v, const char* sep = " ") {
         binary ? put<std::uint64_t>(out, v) : void(out += std::to_string(v) + sep);
     };
-    auto in = [&](int v, const char* sep = " ") { binary ? put<std::int32_t>(out, v) : void(out += std::to_string(v) + sep); };
+    auto in = [&](int v, const char* sep = " ") {
+        binary ? put<std::int32_t>(out, v) : void(out += std::to_string(v) + sep);
+    };
     auto real = [&](double v, const char* sep = " ") {
         std::ostringstream s;
         s.precision(17);
@@ -144,7 +151,8 @@ inline std::string gmsh41(const TestMesh& m, bool binary) {
     for (auto [begin, end, dim] : {std::array<std::size_t, 3>{0, split, 3}, std::array<std::size_t, 3>{split, n, 2}}) {
         in(static_cast<int>(dim)), in(1), in(0), sz(end - begin, "\n");
         for (std::size_t i = begin; i < end; ++i) sz(gmshTag(i), "\n");
-        for (std::size_t i = begin; i < end; ++i) real(m.points[i][0]), real(m.points[i][1]), real(m.points[i][2], "\n");
+        for (std::size_t i = begin; i < end; ++i)
+            real(m.points[i][0]), real(m.points[i][1]), real(m.points[i][2], "\n");
     }
     out += std::string(binary ? "\n" : "") + "$EndNodes\n$Elements\n";
     // Elements: one block per run of equal types
@@ -169,8 +177,8 @@ inline std::string gmsh41(const TestMesh& m, bool binary) {
 // --- VTK legacy ---
 // layout51: OFFSETS/CONNECTIVITY (vtktypeint64) instead of the count-prefixed CELLS list
 inline std::string vtkLegacy(const TestMesh& m, bool binary, bool layout51, bool doublePoints = false) {
-    std::string out = std::string("# vtk DataFile Version ") + (layout51 ? "5.1" : "3.0") +
-                      "\ntest mesh\n" + (binary ? "BINARY" : "ASCII") + "\nDATASET UNSTRUCTURED_GRID\n";
+    std::string out = std::string("# vtk DataFile Version ") + (layout51 ? "5.1" : "3.0") + "\ntest mesh\n" +
+                      (binary ? "BINARY" : "ASCII") + "\nDATASET UNSTRUCTURED_GRID\n";
     auto num = [](double v) {
         std::ostringstream s;
         s.precision(17);
@@ -214,8 +222,10 @@ inline std::string vtkLegacy(const TestMesh& m, bool binary, bool layout51, bool
         }
     }
     out += std::string(binary ? "\n" : "") + "CELL_TYPES " + std::to_string(m.cells.size()) + "\n";
-    for (const TestCell& c : m.cells) binary ? put<std::int32_t>(out, c.vtkType, true) : void(out += std::to_string(c.vtkType) + "\n");
-    out += std::string(binary ? "\n" : "") + "CELL_DATA " + std::to_string(m.cells.size()) + "\nSCALARS id int 1\nLOOKUP_TABLE default\n";
+    for (const TestCell& c : m.cells)
+        binary ? put<std::int32_t>(out, c.vtkType, true) : void(out += std::to_string(c.vtkType) + "\n");
+    out += std::string(binary ? "\n" : "") + "CELL_DATA " + std::to_string(m.cells.size()) +
+           "\nSCALARS id int 1\nLOOKUP_TABLE default\n";
     return out;
 }
 
@@ -228,7 +238,7 @@ struct VtuOptions {
     bool int64 = false;
     bool header64 = false;
     bool bigEndian = false;
-    bool jointBase64 = false;  // encode header and data as one base64 stream (else separately, as VTK does)
+    bool jointBase64 = false;    // encode header and data as one base64 stream (else separately, as VTK does)
     std::size_t zlibBlock = 40;  // small blocks so that arrays span several zlib blocks
 };
 
@@ -237,7 +247,8 @@ inline std::string vtu(const TestMesh& m, const VtuOptions& o) {
     const bool appended = o.encoding == VtuEncoding::AppendedRaw || o.encoding == VtuEncoding::AppendedRawZlib ||
                           o.encoding == VtuEncoding::AppendedBase64;
     auto header = [&](std::string& out, std::uint64_t v) {
-        o.header64 ? put<std::uint64_t>(out, v, o.bigEndian) : put<std::uint32_t>(out, static_cast<std::uint32_t>(v), o.bigEndian);
+        o.header64 ? put<std::uint64_t>(out, v, o.bigEndian)
+                   : put<std::uint32_t>(out, static_cast<std::uint32_t>(v), o.bigEndian);
     };
     // One array's block (header + data, compressed in blocks if zlib) as header bytes and data bytes
     auto block = [&](const std::string& data, std::string& head, std::string& body) {
@@ -252,7 +263,8 @@ inline std::string vtu(const TestMesh& m, const VtuOptions& o) {
             const std::string chunk = data.substr(b * o.zlibBlock, o.zlibBlock);
             uLongf size = compressBound(chunk.size());
             std::string z(size, '\0');
-            compress2(reinterpret_cast<Bytef*>(&z[0]), &size, reinterpret_cast<const Bytef*>(chunk.data()), chunk.size(), 6);
+            compress2(reinterpret_cast<Bytef*>(&z[0]), &size, reinterpret_cast<const Bytef*>(chunk.data()),
+                      chunk.size(), 6);
             parts.push_back(z.substr(0, size));
         }
         header(head, nb), header(head, o.zlibBlock), header(head, data.size() % o.zlibBlock);
@@ -260,9 +272,11 @@ inline std::string vtu(const TestMesh& m, const VtuOptions& o) {
         for (const std::string& p : parts) body += p;
     };
     std::string appendedData;
-    auto array = [&](const char* name, const char* type, int components, const std::string& ascii, const std::string& data) {
-        std::string xml = std::string("<DataArray type=\"") + type + "\"" + (name ? std::string(" Name=\"") + name + "\"" : "") +
-                          " NumberOfComponents=\"" + std::to_string(components) + "\"";
+    auto array = [&](const char* name, const char* type, int components, const std::string& ascii,
+                     const std::string& data) {
+        std::string xml = std::string("<DataArray type=\"") + type + "\"" +
+                          (name ? std::string(" Name=\"") + name + "\"" : "") + " NumberOfComponents=\"" +
+                          std::to_string(components) + "\"";
         if (o.encoding == VtuEncoding::Ascii) return xml + " format=\"ascii\">\n" + ascii + "\n</DataArray>\n";
         std::string head, body;
         block(data, head, body);
@@ -282,10 +296,12 @@ inline std::string vtu(const TestMesh& m, const VtuOptions& o) {
             s.precision(17);
             s << x << " ";
             pointsText += s.str();
-            o.float64 ? put<double>(pointsBytes, x, o.bigEndian) : put<float>(pointsBytes, static_cast<float>(x), o.bigEndian);
+            o.float64 ? put<double>(pointsBytes, x, o.bigEndian)
+                      : put<float>(pointsBytes, static_cast<float>(x), o.bigEndian);
         }
     auto putInt = [&](std::string& bytes, long long v) {
-        o.int64 ? put<std::int64_t>(bytes, v, o.bigEndian) : put<std::int32_t>(bytes, static_cast<std::int32_t>(v), o.bigEndian);
+        o.int64 ? put<std::int64_t>(bytes, v, o.bigEndian)
+                : put<std::int32_t>(bytes, static_cast<std::int32_t>(v), o.bigEndian);
     };
     long long offset = 0;
     for (const TestCell& c : m.cells) {
@@ -298,7 +314,8 @@ inline std::string vtu(const TestMesh& m, const VtuOptions& o) {
     const char* it = o.int64 ? "Int64" : "Int32";
     std::string body = "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"" +
                        std::string(o.bigEndian ? "BigEndian" : "LittleEndian") + "\" header_type=\"" +
-                       (o.header64 ? "UInt64" : "UInt32") + "\"" + (zlib ? " compressor=\"vtkZLibDataCompressor\"" : "") +
+                       (o.header64 ? "UInt64" : "UInt32") + "\"" +
+                       (zlib ? " compressor=\"vtkZLibDataCompressor\"" : "") +
                        ">\n<UnstructuredGrid>\n<Piece NumberOfPoints=\"" + std::to_string(m.points.size()) +
                        "\" NumberOfCells=\"" + std::to_string(m.cells.size()) + "\">\n<Points>\n";
     body += array(nullptr, ft, 3, pointsText, pointsBytes);
@@ -308,8 +325,9 @@ inline std::string vtu(const TestMesh& m, const VtuOptions& o) {
     body += array("types", "UInt8", 1, typeText, typeBytes);
     body += "</Cells>\n</Piece>\n</UnstructuredGrid>\n";
     if (appended)
-        body += std::string("<AppendedData encoding=\"") + (o.encoding == VtuEncoding::AppendedBase64 ? "base64" : "raw") +
-                "\">\n_" + appendedData + "\n</AppendedData>\n";
+        body += std::string("<AppendedData encoding=\"") +
+                (o.encoding == VtuEncoding::AppendedBase64 ? "base64" : "raw") + "\">\n_" + appendedData +
+                "\n</AppendedData>\n";
     return body + "</VTKFile>\n";
 }
 
@@ -353,7 +371,8 @@ inline std::string obj(const TestMesh& m) {
     // Quads, to be triangulated by the reader
     const auto tris = boxSurface();
     for (std::size_t i = 0; i < tris.size(); i += 2)
-        s << "f " << tris[i][0] + 1 << " " << tris[i][1] + 1 << " " << tris[i][2] + 1 << " " << tris[i + 1][2] + 1 << "\n";
+        s << "f " << tris[i][0] + 1 << " " << tris[i][1] + 1 << " " << tris[i][2] + 1 << " " << tris[i + 1][2] + 1
+          << "\n";
     return s.str();
 }
 
