@@ -53,7 +53,8 @@ Polar calcPolar(const Mat3& F) {
         const Mat3 Xinv = X.inverse();
         const double g = it < 6 ? std::sqrt(std::sqrt(Xinv.squaredNorm() / X.squaredNorm())) : 1.0;
         const Mat3 next = 0.5 * (g * X + Xinv.transpose() / g);
-        converged = (next - X).squaredNorm() < 1e-28;
+        // |X_k+1 - X_k| ~ error of X_k and error(X_k+1) ~ error(X_k)^2 / 2: stop at |step| < 1e-8
+        converged = (next - X).squaredNorm() < 1e-16;
         X = next;
     }
     if (!converged) return calcPolarBySvd(F);
@@ -66,14 +67,11 @@ Polar calcPolar(const Mat3& F) {
     return p;
 }
 
-// Cross-product matrix [w]x and its inverse vee (of the skew part: vee(X) = axial(X - X^T) / 1).
+// Cross-product matrix [w]x.
 Mat3 hat(const Vec3& w) {
     Mat3 W;
     W << 0, -w(2), w(1), w(2), 0, -w(0), -w(1), w(0), 0;
     return W;
-}
-Vec3 veeOfSkew(const Mat3& M) {  // vee(M - M^T)
-    return Vec3(M(2, 1) - M(1, 2), M(0, 2) - M(2, 0), M(1, 0) - M(0, 1));
 }
 
 // Orthonormal frame [a b c] of two edges: a along e1, c normal to (e1, e2), b = c x a.
@@ -143,6 +141,11 @@ CorotationalTetrahedronFEM::CorotationalTetrahedronFEM(const std::vector<Vec3>& 
                                                        Method method)
     : CorotationalTetrahedronFEM(TetElements(rest, tets), lameFromYoungPoisson(E, nu, tets.size()), method) {}
 
+CorotationalTetrahedronFEM::CorotationalTetrahedronFEM(const Eigen::VectorXd& rest, const std::vector<Tet>& tets,
+                                                       const ElementValues& E, const ElementValues& nu,
+                                                       Method method)
+    : CorotationalTetrahedronFEM(TetElements(rest, tets), lameFromYoungPoisson(E, nu, tets.size()), method) {}
+
 bool CorotationalTetrahedronFEM::useEdgeFrame(int e, const Mat3& F) const {
     if (method_ != Method::Large) return false;
     // Edge frame defined: |e1| and |e1 x e2| not collapsed relative to rest
@@ -190,17 +193,23 @@ Mat9 CorotationalTetrahedronFEM::calcTangent(int e, const Mat3& F) const {
             for (int i = 0; i < 3; ++i) A.row(i + 3 * J) = P(i, J).derivatives().transpose();
         return A;
     }
-    // Polar: dP = R Phi(R^T dF), Phi(M) = [w]x sigma + C(M - [w]x S), w = G^-1 vee(M - M^T)
+    // Polar: dP = R Phi(R^T dF), Phi(M) = [w]x sigma + C(M - [w]x S), w = G^-1 vee(M - M^T).
+    // For the basis M = e_k e_L^T, vee(M - M^T) = e_L x e_k = eps_Lkm e_m, so w = eps_Lkm G^-1 e_m:
+    // Phi = C + eps_Lkm T_m with T_m = [G^-1 e_m]x sigma - C([G^-1 e_m]x S).
     const Polar p = calcPolar(F);
     const Mat3 sigma = hookeStress<Mat3>(p.S - Mat3::Identity(), m);
-    Mat9 Phi;
+    Mat3 T[3];
+    for (int c = 0; c < 3; ++c) {
+        const Mat3 W = hat(p.Ginv.col(c));
+        T[c] = W * sigma - hookeStress<Mat3>(W * p.S, m);
+    }
+    Mat9 Phi = hookeTangent(m);
     for (int L = 0; L < 3; ++L)
         for (int k = 0; k < 3; ++k) {
-            Mat3 M = Mat3::Zero();
-            M(k, L) = 1;
-            const Mat3 W = hat(p.Ginv * veeOfSkew(M));
-            const Mat3 dP = W * sigma + hookeStress<Mat3>(M - W * p.S, m);
-            Phi.col(k + 3 * L) = Eigen::Map<const Eigen::Matrix<double, 9, 1>>(dP.data());
+            if (k == L) continue;
+            const int c = 3 - k - L;
+            const double sign = (L + 1) % 3 == k ? 1.0 : -1.0;  // eps_Lkc
+            Phi.col(k + 3 * L) += sign * Eigen::Map<const Eigen::Matrix<double, 9, 1>>(T[c].data());
         }
     // Rotate back: A = (I x R) Phi (I x R^T), block by block
     for (int J = 0; J < 3; ++J)

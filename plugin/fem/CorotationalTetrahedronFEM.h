@@ -41,6 +41,9 @@ public:
     // From rest positions (mm), tetrahedra, E (kPa) and nu: one value or one per element.
     CorotationalTetrahedronFEM(const std::vector<Vec3>& rest, const std::vector<Tet>& tets,
                                const ElementValues& youngModulus, const ElementValues& poissonRatio, Method method);
+    // Same with the rest positions as a flat 3n vector (mm).
+    CorotationalTetrahedronFEM(const Eigen::VectorXd& rest, const std::vector<Tet>& tets,
+                               const ElementValues& youngModulus, const ElementValues& poissonRatio, Method method);
 
     Method getMethod() const { return method_; }
     const std::vector<Lame>& getLame() const { return lame_; }

@@ -21,6 +21,11 @@ HyperelasticTetrahedronFEM::HyperelasticTetrahedronFEM(const std::vector<Vec3>& 
                                                        const ElementValues& nu)
     : HyperelasticTetrahedronFEM(TetElements(rest, tets), lameFromYoungPoisson(E, nu, tets.size()), material) {}
 
+HyperelasticTetrahedronFEM::HyperelasticTetrahedronFEM(const Eigen::VectorXd& rest, const std::vector<Tet>& tets,
+                                                       Material material, const ElementValues& E,
+                                                       const ElementValues& nu)
+    : HyperelasticTetrahedronFEM(TetElements(rest, tets), lameFromYoungPoisson(E, nu, tets.size()), material) {}
+
 int HyperelasticTetrahedronFEM::findInvertedElement(const Eigen::Ref<const Eigen::VectorXd>& x) const {
     getElements().checkSize(x.size(), "findInvertedElement: x");
     for (int e = 0; e < getElements().getNumElements(); ++e)

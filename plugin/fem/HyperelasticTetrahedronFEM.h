@@ -35,6 +35,9 @@ public:
     // From rest positions (mm), tetrahedra, E (kPa) and nu: one value or one per element.
     HyperelasticTetrahedronFEM(const std::vector<Vec3>& rest, const std::vector<Tet>& tets, Material material,
                                const ElementValues& youngModulus, const ElementValues& poissonRatio);
+    // Same with the rest positions as a flat 3n vector (mm).
+    HyperelasticTetrahedronFEM(const Eigen::VectorXd& rest, const std::vector<Tet>& tets, Material material,
+                               const ElementValues& youngModulus, const ElementValues& poissonRatio);
 
     Material getMaterial() const { return material_; }
     const std::vector<Lame>& getLame() const { return lame_; }

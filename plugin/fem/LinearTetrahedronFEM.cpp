@@ -12,6 +12,10 @@ LinearTetrahedronFEM::LinearTetrahedronFEM(const std::vector<Vec3>& rest, const 
                                            const ElementValues& E, const ElementValues& nu)
     : LinearTetrahedronFEM(TetElements(rest, tets), lameFromYoungPoisson(E, nu, tets.size())) {}
 
+LinearTetrahedronFEM::LinearTetrahedronFEM(const Eigen::VectorXd& rest, const std::vector<Tet>& tets,
+                                           const ElementValues& E, const ElementValues& nu)
+    : LinearTetrahedronFEM(TetElements(rest, tets), lameFromYoungPoisson(E, nu, tets.size())) {}
+
 // psi = Hooke energy of H = F - I
 double LinearTetrahedronFEM::calcEnergyDensity(int e, const Mat3& F) const {
     return hookeEnergyDensity(F - Mat3::Identity(), lame_[e]);

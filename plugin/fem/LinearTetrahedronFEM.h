@@ -18,6 +18,9 @@ public:
     // From rest positions (mm), tetrahedra, E (kPa) and nu: one value or one per element.
     LinearTetrahedronFEM(const std::vector<Vec3>& rest, const std::vector<Tet>& tets, const ElementValues& youngModulus,
                          const ElementValues& poissonRatio);
+    // Same with the rest positions as a flat 3n vector (mm).
+    LinearTetrahedronFEM(const Eigen::VectorXd& rest, const std::vector<Tet>& tets, const ElementValues& youngModulus,
+                         const ElementValues& poissonRatio);
 
     const std::vector<Lame>& getLame() const { return lame_; }
 

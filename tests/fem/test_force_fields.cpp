@@ -241,6 +241,18 @@ TEST(Validation, MeshAndSizes) {
     EXPECT_THROW(lin.calcEnergy(Eigen::VectorXd::Zero(12)), std::invalid_argument);
     Eigen::VectorXd f = Eigen::VectorXd::Zero(12);
     EXPECT_THROW(lin.addForce(flat, f), std::invalid_argument);
+    // Convenience constructors from a flat vector agree with the point-list ones
+    using Co = CorotationalTetrahedronFEM;
+    using Hy = HyperelasticTetrahedronFEM;
+    const std::vector<Tet> one = {Tet{0, 1, 2, 3}};
+    Eigen::VectorXd x = flat;
+    x(3) += 0.1;
+    x(8) -= 0.05;
+    EXPECT_EQ(LinearTetrahedronFEM(flat, one, kE, kNu).calcEnergy(x), LinearTetrahedronFEM(p, one, kE, kNu).calcEnergy(x));
+    EXPECT_EQ(Co(flat, one, kE, kNu, Co::Method::Large).calcEnergy(x),
+              Co(p, one, kE, kNu, Co::Method::Large).calcEnergy(x));
+    EXPECT_EQ(Hy(flat, one, Hy::Material::NeoHookean, kE, kNu).calcEnergy(x),
+              Hy(p, one, Hy::Material::NeoHookean, kE, kNu).calcEnergy(x));
 }
 
 }  // namespace
