@@ -41,6 +41,8 @@ foreach(layer core multibody solver io mesh fem)
   endif()
 endforeach()
 
+target_sources(soro PRIVATE registerBuiltinComponents.cpp)
+
 add_subdirectory(app)
 
 # Install tree with an exported CMake config so that plugins can `find_package(soro)`.

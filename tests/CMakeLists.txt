@@ -22,7 +22,7 @@ function(soro_add_numerics_test name lib)
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(area core multibody mesh fem)
+foreach(area core multibody mesh fem examples)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -1,0 +1,38 @@
+#pragma once
+// The per-run side of components. A run (solver/Simulation) asks every component for a
+// SampleTask; tasks hold what changes during a run and is not in the Simbody State (solver
+// workspaces, open output files). At every sample time t_k = k * dt the tasks are called in
+// phase order: soft-body solvers, then controllers, then outputs.
+#include <string>
+
+namespace SimTK {
+class State;
+}
+
+namespace soro {
+
+class Scene;
+class SystemBuilder;
+
+struct RunContext {
+    const Scene& scene;
+    std::string outputDirectory;  // relative output file names are relative to this
+};
+
+struct SampleInfo {
+    long index = 0;     // k, 0 for the initial state
+    double time = 0.0;  // t_k in s
+};
+
+class SampleTask {
+public:
+    enum class Phase { Solve = 0, Control = 1, Output = 2 };
+    virtual ~SampleTask() = default;
+    virtual Phase getPhase() const = 0;
+    // Called at every sample with the State at t_k (realized to Stage::Velocity); may change it.
+    virtual void atSample(const SampleInfo& sample, SimTK::State& state) = 0;
+    // Called once when the run ends, normally or not: flush and close outputs.
+    virtual void finish(const SampleInfo& /*lastSample*/, const SimTK::State& /*state*/) {}
+};
+
+}  // namespace soro

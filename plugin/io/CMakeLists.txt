@@ -1,0 +1,4 @@
+target_sources(soro PRIVATE
+  WriteState.cpp
+  registerComponents.cpp
+)

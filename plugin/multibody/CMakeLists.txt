@@ -1,0 +1,7 @@
+target_sources(soro PRIVATE
+  Joint.cpp
+  PrescribedMotion.cpp
+  RigidBody.cpp
+  SpringDamper.cpp
+  registerComponents.cpp
+)

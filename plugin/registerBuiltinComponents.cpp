@@ -1,0 +1,17 @@
+// Every module of the soro library, in layer order: one line per module.
+#include "core/registerComponents.h"
+#include "io/registerComponents.h"
+#include "multibody/registerComponents.h"
+#include "solver/registerComponents.h"
+
+namespace soro {
+
+void registerBuiltinComponents(Registry& registry) {
+    registerCoreComponents(registry);
+    registerMultibodyComponents(registry);
+    registerSolverComponents(registry);
+    registerIoComponents(registry);
+    registry.setModule("scene");
+}
+
+}  // namespace soro

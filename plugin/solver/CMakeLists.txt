@@ -1,0 +1,5 @@
+target_sources(soro PRIVATE
+  MultibodyIntegrator.cpp
+  Simulation.cpp
+  registerComponents.cpp
+)

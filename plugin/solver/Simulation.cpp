@@ -1,0 +1,115 @@
+#include "solver/Simulation.h"
+
+#include "solver/MultibodyIntegrator.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+namespace soro {
+
+namespace {
+
+std::unique_ptr<SimTK::Integrator> makeIntegrator(const Scene& scene) {
+    const MultibodyIntegrator* settings = nullptr;
+    for (Component* c : scene.getComponents())
+        if (auto* s = dynamic_cast<const MultibodyIntegrator*>(c)) settings = s;
+    const SimTK::MultibodySystem& system = scene.getSystem().getSystem();
+    std::string method = settings ? settings->method.get() : "RungeKuttaMerson";
+    std::unique_ptr<SimTK::Integrator> integrator;
+    if (method == "RungeKuttaMerson") integrator = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(system);
+    else if (method == "RungeKuttaFeldberg") integrator = std::make_unique<SimTK::RungeKuttaFeldbergIntegrator>(system);
+    else if (method == "RungeKutta3") integrator = std::make_unique<SimTK::RungeKutta3Integrator>(system);
+    else if (method == "SemiExplicitEuler2") integrator = std::make_unique<SimTK::SemiExplicitEuler2Integrator>(system);
+    else integrator = std::make_unique<SimTK::VerletIntegrator>(system);
+    integrator->setAccuracy(settings ? settings->accuracy.get() : 1e-6);
+    if (settings && settings->maxStepSize.get() > 0) integrator->setMaximumStepSize(settings->maxStepSize.get());
+    return integrator;
+}
+
+}  // namespace
+
+Simulation::Simulation(Scene& scene) : scene_(scene), state_(scene.getInitialState()) {
+    scene_.updSystem().updSampleEvent().setListener([this](SimTK::State& state, bool& shouldTerminate) {
+        long index = std::lround(state.getTime() / scene_.getSamplePeriod());
+        if (index <= lastSample_ || index > finalSample_) return;
+        sample(state, index);
+        if (options_ && options_->stopRequested && options_->stopRequested->load()) shouldTerminate = true;
+    });
+}
+
+Simulation::~Simulation() { scene_.updSystem().updSampleEvent().setListener(nullptr); }
+
+void Simulation::reset() {
+    state_ = scene_.getInitialState();
+    lastSample_ = -1;
+}
+
+void Simulation::setState(const SimTK::State& state) {
+    state_ = state;
+    lastSample_ = std::lround(state_.getTime() / scene_.getSamplePeriod());
+}
+
+void Simulation::sample(SimTK::State& state, long index) {
+    SampleInfo info{index, state.getTime()};
+    scene_.getSystem().getSystem().realize(state, SimTK::Stage::Velocity);
+    for (auto& task : tasks_) task->atSample(info, state);
+    lastSample_ = index;
+    if (options_ && options_->progress) options_->progress(info, finalSample_);
+}
+
+RunSummary Simulation::run(const RunOptions& options) {
+    const double dt = scene_.getSamplePeriod();
+    const long first = std::lround(state_.getTime() / dt);
+    long count = 0;
+    if (options.samples) count = *options.samples;
+    else if (options.duration) count = std::lround(*options.duration / dt);
+    if (count < 0) throw RuntimeError("the number of samples must be >= 0");
+    finalSample_ = first + count;
+    options_ = &options;
+
+    // Fresh per-run tasks, in phase order (solvers, controllers, outputs).
+    std::filesystem::create_directories(options.outputDirectory);
+    RunContext context{scene_, options.outputDirectory};
+    tasks_.clear();
+    for (Component* c : scene_.getComponents())
+        if (auto task = c->makeSampleTask(context)) tasks_.push_back(std::move(task));
+    std::stable_sort(tasks_.begin(), tasks_.end(),
+                     [](const auto& a, const auto& b) { return a->getPhase() < b->getPhase(); });
+
+    auto start = std::chrono::steady_clock::now();
+    RunSummary summary;
+    auto finishTasks = [&](const SimTK::State& state) {
+        SampleInfo last{lastSample_, state.getTime()};
+        for (auto& task : tasks_) task->finish(last, state);
+        tasks_.clear();
+        options_ = nullptr;
+    };
+    try {
+        // The initial sample, then Simbody steps from sample to sample.
+        if (lastSample_ < first) sample(state_, first);
+        std::unique_ptr<SimTK::Integrator> integrator = makeIntegrator(scene_);
+        SimTK::TimeStepper stepper(scene_.getSystem().getSystem(), *integrator);
+        stepper.initialize(state_);
+        const double finalTime = finalSample_ * dt;
+        if (finalSample_ > first) stepper.stepTo(finalTime);
+        state_ = stepper.getState();
+        // The event at the final time itself may be left to us.
+        bool stopped = options.stopRequested && options.stopRequested->load();
+        if (!stopped && lastSample_ < finalSample_ && std::abs(state_.getTime() - finalTime) <= 1e-9 * std::max(1.0, finalTime))
+            sample(state_, finalSample_);
+        summary.stopped = lastSample_ < finalSample_;
+        summary.samples = lastSample_ - first;
+        summary.simulatedTime = state_.getTime();
+    } catch (const std::exception& e) {
+        finishTasks(state_);
+        throw RuntimeError("sample " + std::to_string(lastSample_ + 1) + " (t = " + formatValue((lastSample_ + 1) * dt) +
+                           " s): " + e.what());
+    }
+    finishTasks(state_);
+    summary.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return summary;
+}
+
+}  // namespace soro

@@ -1,0 +1,69 @@
+#pragma once
+// A run of a Scene: the State that changes, the Simbody integrator between samples, and the
+// SampleTasks of the components, called at every sample t_k = k dt (PeriodicEventHandler).
+//
+//   Simulation sim(*scene);
+//   RunOptions options; options.samples = 100; options.outputDirectory = "out";
+//   sim.run(options);
+//   sim.reset();  // back to the scene's initial State; a new run gives identical results
+//
+// One Simulation at a time per Scene (the scene's sample event calls back into it); use one Scene
+// per thread to run variants in parallel.
+#include "core/Sample.h"
+#include "core/Scene.h"
+
+#include <atomic>
+#include <functional>
+#include <optional>
+#include <stdexcept>
+
+namespace soro {
+
+// A failure while running (exit code 1 in the soro command); names the sample and time.
+class RuntimeError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+struct RunOptions {
+    std::optional<double> duration;  // s; or
+    std::optional<long> samples;     // number of samples after the current one
+    std::string outputDirectory = ".";
+    std::function<void(const SampleInfo& sample, long lastSample)> progress;  // after each sample
+    const std::atomic<bool>* stopRequested = nullptr;  // checked at every sample (SIGINT/SIGTERM)
+};
+
+struct RunSummary {
+    long samples = 0;           // samples taken in this run (not counting the initial one)
+    double simulatedTime = 0;   // s
+    double wallSeconds = 0;
+    bool stopped = false;       // stopped by stopRequested
+};
+
+class Simulation {
+public:
+    explicit Simulation(Scene& scene);
+    ~Simulation();
+    Simulation(const Simulation&) = delete;
+    Simulation& operator=(const Simulation&) = delete;
+
+    // Runs from the current State; throws RuntimeError (outputs closed first).
+    RunSummary run(const RunOptions& options);
+    // Back to the scene's initial State (time 0).
+    void reset();
+    const SimTK::State& getState() const { return state_; }
+    // Continue from a State copied earlier from this simulation (or from the scene).
+    void setState(const SimTK::State& state);
+
+private:
+    void sample(SimTK::State& state, long index);
+
+    Scene& scene_;
+    SimTK::State state_;
+    std::vector<std::unique_ptr<SampleTask>> tasks_;  // of the current run
+    long lastSample_ = -1;
+    const RunOptions* options_ = nullptr;
+    long finalSample_ = 0;
+};
+
+}  // namespace soro

@@ -1,0 +1,1 @@
+soro_add_test(multibody_tests test_dynamics.cpp)
