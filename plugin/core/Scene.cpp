@@ -393,6 +393,9 @@ private:
         SimTK::State state = builder.updSystem().realizeTopology();
         builder.getSystem().realizeModel(state);
         for (Component* c : components) guard(*c, [&] { c->initializeState(builder, state); });
+        // Prescribed motions set their q and u at t = 0.
+        builder.getSystem().realize(state, SimTK::Stage::Time);
+        builder.getSystem().prescribe(state);
         builder.getSystem().realize(state, SimTK::Stage::Velocity);
         scene_.initialState_ = state;
     }

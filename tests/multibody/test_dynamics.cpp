@@ -7,6 +7,7 @@
 #include "solver/Simulation.h"
 
 #include <cmath>
+#include <functional>
 #include <thread>
 
 using namespace soro;
@@ -179,32 +180,38 @@ TEST(Run, CopiedStateRestoresTheRun) {
 }
 
 TEST(Run, TwoScenesInOneProcessDoNotInterfere) {
+    // Reference: scene A alone, run in two halves (each run restarts the integrator, so the halves
+    // are compared with halves).
+    auto runHalves = [](Simulation& sim, const std::string& tag, const std::function<void()>& between) {
+        RunOptions half;
+        half.samples = 50;
+        half.outputDirectory = freshDirectory(tag + "-1").string();
+        sim.run(half);
+        between();
+        half.outputDirectory = freshDirectory(tag + "-2").string();
+        sim.run(half);
+        return readFile(std::filesystem::path(half.outputDirectory) / "double_pendulum.csv");
+    };
     auto alone = Scene::loadFile(scenePath("double_pendulum.xml"));
-    std::string reference = readFile(runScene(*alone, "alone", 1.0) / "double_pendulum.csv");
+    Simulation simAlone(*alone);
+    std::string reference = runHalves(simAlone, "alone", [] {});
 
-    // Interleaved in one thread: run A partly, B, then the rest of A.
+    // Interleaved in one thread: A's first half, all of B, A's second half.
     auto a = Scene::loadFile(scenePath("double_pendulum.xml"));
     auto b = Scene::loadFile(scenePath("pendulum.xml"));
     Simulation simA(*a), simB(*b);
-    RunOptions half;
-    half.samples = 50;
-    half.outputDirectory = freshDirectory("interleaved-a1").string();
-    simA.run(half);
-    RunOptions other;
-    other.duration = 1.0;
-    other.outputDirectory = freshDirectory("interleaved-b").string();
-    simB.run(other);
-    RunOptions rest = half;
-    rest.outputDirectory = freshDirectory("interleaved-a2").string();
-    simA.run(rest);
-    auto firstHalf = readCsv(half.outputDirectory + "/double_pendulum.csv");
-    auto secondHalf = readCsv(rest.outputDirectory + "/double_pendulum.csv");
-    auto full = readCsv((std::filesystem::path(SORO_BINARY_DIR) / "test-output/alone/double_pendulum.csv").string());
-    ASSERT_EQ(full.rows.size(), 101u);
-    EXPECT_EQ(firstHalf.rows[50], full.rows[50]);
-    EXPECT_EQ(secondHalf.rows.back(), full.rows.back());
+    std::string interleaved = runHalves(simA, "interleaved", [&] {
+        RunOptions other;
+        other.duration = 1.0;
+        other.outputDirectory = freshDirectory("interleaved-b").string();
+        simB.run(other);
+    });
+    EXPECT_GT(reference.size(), 1000u);
+    EXPECT_TRUE(interleaved == reference);
 
-    // Concurrently in two threads, each with its own scene.
+    // Concurrently in two threads, each with its own scene: both equal a run made alone.
+    auto single = Scene::loadFile(scenePath("double_pendulum.xml"));
+    std::string whole = readFile(runScene(*single, "whole", 1.0) / "double_pendulum.csv");
     std::string fromThread[2];
     std::thread workers[2];
     for (int i = 0; i < 2; ++i)
@@ -213,6 +220,6 @@ TEST(Run, TwoScenesInOneProcessDoNotInterfere) {
             fromThread[i] = readFile(runScene(*scene, "thread-" + std::to_string(i), 1.0) / "double_pendulum.csv");
         });
     for (auto& w : workers) w.join();
-    EXPECT_TRUE(fromThread[0] == reference);
-    EXPECT_TRUE(fromThread[1] == reference);
+    EXPECT_TRUE(fromThread[0] == whole);
+    EXPECT_TRUE(fromThread[1] == whole);
 }
