@@ -50,6 +50,10 @@ target_link_libraries(soro_cholmod INTERFACE ${CHOLMOD_LIBRARY} ${SUITESPARSECON
 
 add_subdirectory(plugin)
 
+if(SORO_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
 if(SORO_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()

@@ -8,4 +8,8 @@ soro_numerics_library(soro_fem
   CorotationalTetrahedronFEM.cpp
   HyperelasticTetrahedronFEM.cpp
   TetMass.cpp
+  SparseAssembler.cpp
+  CholmodSolver.cpp
 )
+# CHOLMOD stays private: no soro_fem header includes cholmod.h (CholmodSolver is a pimpl).
+target_link_libraries(soro_fem PRIVATE soro_cholmod ${CMAKE_DL_LIBS})

@@ -3,4 +3,6 @@ soro_add_numerics_test(fem_tests soro_fem
   test_force_fields.cpp
   test_patch.cpp
   test_mass.cpp
+  test_sparse_assembler.cpp
+  test_sparse_solver.cpp
 )

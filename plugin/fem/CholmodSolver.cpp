@@ -1,0 +1,181 @@
+#include "fem/CholmodSolver.h"
+
+#include <cholmod.h>
+#include <dlfcn.h>
+
+#include <algorithm>
+
+namespace soro::fem {
+
+namespace {
+
+const char* statusName(int status) {
+    switch (status) {
+        case CHOLMOD_NOT_INSTALLED: return "method not installed";
+        case CHOLMOD_OUT_OF_MEMORY: return "out of memory";
+        case CHOLMOD_TOO_LARGE: return "integer overflow (matrix too large)";
+        case CHOLMOD_INVALID: return "invalid input";
+        case CHOLMOD_GPU_PROBLEM: return "GPU problem";
+        case CHOLMOD_NOT_POSDEF: return "matrix not positive definite";
+        case CHOLMOD_DSMALL: return "tiny pivot";
+        default: return "unknown status";
+    }
+}
+
+// A non-owning cholmod_sparse over the assembler's upper CSC arrays. CHOLMOD's API takes
+// non-const pointers but analyze/factorize only read A.
+cholmod_sparse wrapUpper(const SparseUpperView& A) {
+    cholmod_sparse S{};
+    S.nrow = S.ncol = static_cast<size_t>(A.rows());
+    S.nzmax = static_cast<size_t>(A.nonZeros());
+    S.p = const_cast<int*>(A.outerIndexPtr());
+    S.i = const_cast<int*>(A.innerIndexPtr());
+    S.x = const_cast<double*>(A.valuePtr());
+    S.stype = 1;  // upper triangle stored
+    S.itype = CHOLMOD_INT;
+    S.xtype = CHOLMOD_REAL;
+    S.dtype = CHOLMOD_DOUBLE;
+    S.sorted = 1;
+    S.packed = 1;
+    return S;
+}
+
+}  // namespace
+
+struct CholmodSolver::Impl {
+    cholmod_common common;
+    cholmod_factor* L = nullptr;
+    // Solve workspaces, reused (CHOLMOD reallocates them when the column count changes).
+    cholmod_dense* B = nullptr;
+    cholmod_dense* X = nullptr;
+    cholmod_dense* Y = nullptr;
+    cholmod_dense* E = nullptr;
+    std::shared_ptr<const void> pattern;  // pattern analyzed into L
+    std::vector<int> fixedDofs;
+    int n = 0;
+    int analyses = 0;
+    bool factored = false;
+
+    Impl() {
+        cholmod_start(&common);
+        common.print = 0;  // failures are reported by exceptions, not printed
+        common.supernodal = CHOLMOD_SUPERNODAL;  // always supernodal LL^T
+        common.final_ll = 1;
+    }
+    ~Impl() {
+        freeWorkspace();
+        cholmod_free_factor(&L, &common);
+        cholmod_finish(&common);
+    }
+    void freeWorkspace() {
+        for (cholmod_dense** d : {&B, &X, &Y, &E}) cholmod_free_dense(d, &common);
+    }
+    void check(const char* what) const {
+        if (common.status < CHOLMOD_OK)
+            throw std::runtime_error(std::string("CholmodSolver: ") + what + " failed: " + statusName(common.status));
+    }
+};
+
+CholmodSolver::CholmodSolver() : impl_(std::make_unique<Impl>()) {}
+CholmodSolver::~CholmodSolver() = default;
+CholmodSolver::CholmodSolver(CholmodSolver&&) noexcept = default;
+CholmodSolver& CholmodSolver::operator=(CholmodSolver&&) noexcept = default;
+
+void CholmodSolver::factorize(const SparseAssembler& A) {
+    Impl& s = *impl_;
+    const SparseUpperView view = A.getUpperView();
+    cholmod_sparse As = wrapUpper(view);
+    s.factored = false;
+
+    // Symbolic analysis only for a pattern this solver has not analyzed.
+    if (s.pattern != A.getPatternHandle()) {
+        cholmod_free_factor(&s.L, &s.common);
+        s.freeWorkspace();
+        s.pattern.reset();
+        s.L = cholmod_analyze(&As, &s.common);
+        if (!s.L) s.check("cholmod_analyze");
+        s.check("cholmod_analyze");
+        s.pattern = A.getPatternHandle();
+        s.fixedDofs = A.getFixedDofs();
+        s.n = A.size();
+        ++s.analyses;
+    }
+
+    // Numeric factorization; a failing pivot leaves L->minor < n.
+    cholmod_factorize(&As, s.L, &s.common);
+    if (s.common.status == CHOLMOD_NOT_POSDEF || s.L->minor < s.L->n) {
+        const int column = static_cast<int>(s.L->minor);
+        const int dof = column < s.n ? static_cast<const int*>(s.L->Perm)[column] : column;
+        throw NotPositiveDefiniteError(
+            dof, column,
+            "CholmodSolver: matrix not positive definite: pivot of column " + std::to_string(dof) + " (node " +
+                std::to_string(dof / 3) + ", component " + "xyz"[dof % 3] + ") is not positive (factor column " +
+                std::to_string(column) + " of " + std::to_string(s.n) + ")");
+    }
+    s.check("cholmod_factorize");
+    s.factored = true;
+}
+
+void CholmodSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& B, Eigen::Ref<Eigen::MatrixXd> X) {
+    Impl& s = *impl_;
+    if (!s.factored) throw std::logic_error("CholmodSolver::solve: no valid factorization (call factorize first)");
+    if (B.rows() != s.n || X.rows() != s.n || X.cols() != B.cols())
+        throw std::invalid_argument("CholmodSolver::solve: right-hand side " + std::to_string(B.rows()) + "x" +
+                                    std::to_string(B.cols()) + " / solution " + std::to_string(X.rows()) + "x" +
+                                    std::to_string(X.cols()) + " for a matrix of size " + std::to_string(s.n));
+    const int m = static_cast<int>(B.cols());
+    if (m == 0) return;
+
+    // Copy B into CHOLMOD's dense workspace, with zeros on the fixed DOFs (so that X = 0 there).
+    if (!s.B || static_cast<int>(s.B->ncol) != m) {
+        cholmod_free_dense(&s.B, &s.common);
+        s.B = cholmod_allocate_dense(s.n, m, s.n, CHOLMOD_REAL, &s.common);
+        if (!s.B) s.check("cholmod_allocate_dense");
+    }
+    Eigen::Map<Eigen::MatrixXd> Bc(static_cast<double*>(s.B->x), s.n, m);
+    Bc = B;
+    for (int d : s.fixedDofs) Bc.row(d).setZero();
+
+    // One pass over the factor for all m columns.
+    if (!cholmod_solve2(CHOLMOD_A, s.L, s.B, nullptr, &s.X, nullptr, &s.Y, &s.E, &s.common)) s.check("cholmod_solve2");
+    s.check("cholmod_solve2");
+    X = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>(static_cast<const double*>(s.X->x), s.n, m,
+                                                                  Eigen::OuterStride<>(static_cast<int>(s.X->d)));
+}
+
+Eigen::MatrixXd CholmodSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& B) {
+    Eigen::MatrixXd X(B.rows(), B.cols());
+    solve(B, X);
+    return X;
+}
+
+bool CholmodSolver::isFactored() const { return impl_->factored; }
+int CholmodSolver::size() const { return impl_->n; }
+int CholmodSolver::getAnalysisCount() const { return impl_->analyses; }
+double CholmodSolver::getFactorNonZeros() const { return impl_->common.lnz; }
+double CholmodSolver::getFactorFlops() const { return impl_->common.fl; }
+
+std::string CholmodSolver::getOrderingName() const {
+    if (!impl_->L) return "none";
+    switch (impl_->L->ordering) {
+        case CHOLMOD_NATURAL: return "natural";
+        case CHOLMOD_GIVEN: return "given";
+        case CHOLMOD_AMD: return "AMD";
+        case CHOLMOD_METIS: return "METIS";
+        case CHOLMOD_NESDIS: return "NESDIS";
+        case CHOLMOD_COLAMD: return "COLAMD";
+        case CHOLMOD_POSTORDERED: return "postordered";
+        default: return "unknown";
+    }
+}
+
+bool setBlasThreads(int threads) {
+    // Looked up at run time: present only when the BLAS loaded with CHOLMOD is OpenBLAS.
+    using SetThreads = void (*)(int);
+    void* symbol = dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
+    if (!symbol) return false;
+    reinterpret_cast<SetThreads>(symbol)(std::max(1, threads));
+    return true;
+}
+
+}  // namespace soro::fem
