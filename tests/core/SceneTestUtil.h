@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by the scene tests: load inline XML, expect a diagnostic at a position.
 #include "core/Scene.h"
+#include "core/Version.h"
 
 #include <gtest/gtest.h>
 
