@@ -9,7 +9,8 @@ function(soro_add_test name)
     SORO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SORO_BINARY_DIR="${PROJECT_BINARY_DIR}"
     SORO_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_BINARY_DIR} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "OPENBLAS_NUM_THREADS=1;OMP_THREAD_LIMIT=1")
 endfunction()
 
 # soro_add_numerics_test(NAME LIB sources...): a test of one numerics library alone (no Simbody).
@@ -19,7 +20,8 @@ function(soro_add_numerics_test name lib)
   target_compile_definitions(${name} PRIVATE
     SORO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SORO_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_BINARY_DIR} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "OPENBLAS_NUM_THREADS=1;OMP_THREAD_LIMIT=1")
 endfunction()
 
 foreach(area core multibody mesh fem examples)
