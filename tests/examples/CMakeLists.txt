@@ -6,3 +6,8 @@ endforeach()
 
 soro_add_test(plugin_tests test_plugins.cpp)
 add_dependencies(plugin_tests soro_example_plugin soro_bad_plugin_1 soro_bad_plugin_2 soro_bad_plugin_3)
+
+# find_package(soro) from an install tree: install, build the example plugin out of tree, load it.
+add_test(NAME InstallTree.ExamplePluginBuildsAgainstInstalledSoro
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_tree_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(InstallTree.ExamplePluginBuildsAgainstInstalledSoro PROPERTIES TIMEOUT 300)

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Installs soro from the build tree into a temporary prefix, then builds the example plugin as a
+# separate project with find_package(soro), and checks that the result loads in a scene.
+set -euo pipefail
+build_dir=$1
+source_dir=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cmake --install "$build_dir" --prefix "$work/prefix" > "$work/install.log"
+cmake -S "$source_dir/examples/plugin" -B "$work/plugin" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+      -DCMAKE_PREFIX_PATH="$work/prefix" > "$work/configure.log"
+cmake --build "$work/plugin" > "$work/build.log"
+test -f "$work/plugin/libsoro_example_plugin.so"
+# The installed soro command runs the example scene with the plugin built out of tree.
+LD_LIBRARY_PATH="$work/prefix/lib" "$work/prefix/bin/soro" check "$source_dir/examples/plugin/damped_pendulum.xml" \
+    --plugin-path "$work/plugin"
+echo "installed soro found by find_package(soro); example plugin built and loaded"
