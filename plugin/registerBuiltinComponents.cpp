@@ -2,6 +2,7 @@
 #include "core/registerComponents.h"
 #include "io/registerComponents.h"
 #include "multibody/registerComponents.h"
+#include "softbody/registerComponents.h"
 #include "solver/registerComponents.h"
 
 namespace soro {
@@ -9,6 +10,7 @@ namespace soro {
 void registerBuiltinComponents(Registry& registry) {
     registerCoreComponents(registry);
     registerMultibodyComponents(registry);
+    registerSoftBodyComponents(registry);
     registerSolverComponents(registry);
     registerIoComponents(registry);
     registry.setModule("scene");

@@ -38,8 +38,12 @@ void AttributeBase::checkNumber(double v) const {
             throw ValueError{"expected a value " + std::string(check_.minExclusive ? "> " : ">= ") + fmt(*check_.min) +
                              ", got " + fmt(v)};
     }
-    if (check_.max && !(v <= *check_.max))
-        throw ValueError{"expected a value <= " + fmt(*check_.max) + ", got " + fmt(v)};
+    if (check_.max) {
+        bool bad = check_.maxExclusive ? !(v < *check_.max) : !(v <= *check_.max);
+        if (bad)
+            throw ValueError{"expected a value " + std::string(check_.maxExclusive ? "< " : "<= ") + fmt(*check_.max) +
+                             ", got " + fmt(v)};
+    }
 }
 
 void AttributeBase::checkCount(size_t n) const {

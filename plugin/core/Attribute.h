@@ -28,8 +28,9 @@ enum class AttrKind { Bool, Int, Real, String, Vec3, RealList, IndexList, Vec3Li
 // Checks applied to every value an attribute receives (literal or linked).
 struct Check {
     std::optional<double> min, max;  // scalars and each list entry
-    bool minExclusive = false;
+    bool minExclusive = false, maxExclusive = false;
     bool isRequired = false;
+    bool isOutput = false;             // computed by the component in init(); a scene cannot set it
     std::vector<std::string> choices;  // strings: allowed values
     std::vector<int> counts;           // lists: allowed numbers of entries (empty: any)
 
@@ -38,7 +39,9 @@ struct Check {
     Check& atLeast(double v) { min = v; minExclusive = false; return *this; }
     Check& range(double lo, double hi) { min = lo; max = hi; minExclusive = false; return *this; }
     Check& below(double hi) { max = hi; return *this; }  // inclusive upper bound
+    Check& lessThan(double hi) { max = hi; maxExclusive = true; return *this; }
     Check& required() { isRequired = true; return *this; }
+    Check& output() { isOutput = true; return *this; }
     Check& oneOf(std::vector<std::string> values) { choices = std::move(values); return *this; }
     Check& count(std::vector<int> allowed) { counts = std::move(allowed); return *this; }
 };

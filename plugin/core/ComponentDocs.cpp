@@ -33,9 +33,10 @@ std::string constraintText(const AttributeBase& a) {
     const Check& check = a.getCheck();
     std::string text;
     if (check.isRequired) text += "required";
+    if (check.isOutput) text += "output";
     auto add = [&](const std::string& part) { text += (text.empty() ? "" : ", ") + part; };
     if (check.min) add(std::string(check.minExclusive ? "> " : ">= ") + formatValue(*check.min));
-    if (check.max) add("<= " + formatValue(*check.max));
+    if (check.max) add(std::string(check.maxExclusive ? "< " : "<= ") + formatValue(*check.max));
     if (!check.counts.empty()) {
         std::string counts;
         for (size_t i = 0; i < check.counts.size(); ++i) counts += (i ? " or " : "") + std::to_string(check.counts[i]);

@@ -117,7 +117,9 @@ public:
         diagnostics_.throwIfErrors();
         bindLinks(*scene_.root_);
         diagnostics_.throwIfErrors();
+        scene_.initializer_ = [this](Component& c) { initComponent(c); };
         for (Component* c : scene_.getComponents()) initComponent(*c);
+        scene_.initializer_ = nullptr;
         buildSystem();
     }
 
@@ -274,6 +276,11 @@ private:
                                                        didYouMean(given.name, object.getAttributeNames()));
                 continue;
             }
+            if (attribute->getCheck().isOutput) {
+                diagnostics_.error(given.location, describe() + ": attribute '" + given.name +
+                                                       "' is an output (computed by the component); it cannot be set");
+                continue;
+            }
             attribute->markSet(given.location);
             bool isLink = !given.value.empty() && given.value[0] == '@';
             if (isLink && attribute->getName() != "name") {
@@ -428,6 +435,15 @@ Scene::~Scene() {
     // Components (whose code may live in a plugin) go before the plugin libraries close.
     system_.reset();
     root_.reset();
+}
+
+void Scene::requireInitialized(Component& component) {
+    if (!initializer_) throw std::logic_error("Scene::requireInitialized called after the scene was built");
+    initializer_(component);
+}
+
+void Scene::addNote(const SourceLocation& where, const std::string& message) {
+    notes_.push_back({Diagnostic::Severity::Note, where, message});
 }
 
 std::string Scene::getName() const { return fs::path(file_).stem().string(); }

@@ -8,6 +8,7 @@
 #include "core/SceneDescription.h"
 #include "core/SystemBuilder.h"
 
+#include <functional>
 #include <memory>
 
 namespace soro {
@@ -48,6 +49,13 @@ public:
     const SimTK::State& getInitialState() const { return initialState_; }
     double getSamplePeriod() const { return root_->getDt(); }
 
+    // While building: initialise `component` now if it is not yet (a component whose init needs
+    // another one's results, e.g. a BoxROI the positions of its node's MechanicalObject).
+    void requireInitialized(Component& component);
+    // Notes found while building (e.g. cells dropped from a mesh); `soro` prints them.
+    void addNote(const SourceLocation& where, const std::string& message);
+    const std::vector<Diagnostic>& getNotes() const { return notes_; }
+
 private:
     Scene() = default;
     friend class SceneBuilder;
@@ -57,6 +65,8 @@ private:
     std::unique_ptr<Node> root_;
     std::unique_ptr<SystemBuilder> system_;
     SimTK::State initialState_;
+    std::function<void(Component&)> initializer_;  // set while building
+    std::vector<Diagnostic> notes_;
 };
 
 // Resolves a link text ("@name", "@../sub/name", "@/abs/name") seen from `from`; nullptr and a

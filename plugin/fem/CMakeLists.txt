@@ -10,6 +10,9 @@ soro_numerics_library(soro_fem
   TetMass.cpp
   SparseAssembler.cpp
   CholmodSolver.cpp
+  SoftBodyModel.cpp
+  StaticNewton.cpp
+  ImplicitEuler.cpp
 )
 # CHOLMOD stays private: no soro_fem header includes cholmod.h (CholmodSolver is a pimpl).
 target_link_libraries(soro_fem PRIVATE soro_cholmod ${CMAKE_DL_LIBS})

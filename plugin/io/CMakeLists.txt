@@ -1,4 +1,5 @@
 target_sources(soro PRIVATE
+  MeshLoader.cpp
   WriteState.cpp
   registerComponents.cpp
 )

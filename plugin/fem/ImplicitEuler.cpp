@@ -1,0 +1,74 @@
+#include "fem/ImplicitEuler.h"
+
+#include "fem/TetForceField.h"
+
+namespace soro::fem {
+
+ImplicitEuler::ImplicitEuler(const SoftBodyModel& model, ImplicitEulerSettings settings)
+    : model_(model), settings_(settings), A_(model.makeAssembler()) {
+    if (!model.hasMass()) throw std::invalid_argument("the body has no mass (add a UniformMass or MeshMatrixMass)");
+    if (settings_.newtonIterations < 1) throw std::invalid_argument("newtonIterations must be >= 1");
+    if (model.consistentMass && !model.consistentMass->isLumped()) {
+        // The consistent mass is assembled once into a copy of the pattern (A = a M + b K reuses it).
+        consistentMass_ = std::make_unique<SparseAssembler>(A_);
+        consistentMass_->setZero();
+        model.consistentMass->addMassMatrix(*consistentMass_);
+    }
+}
+
+Eigen::VectorXd ImplicitEuler::applyMass(const Eigen::VectorXd& v) const {
+    Eigen::VectorXd free = v;
+    model_.zeroFixed(free);
+    Eigen::VectorXd Mv;
+    if (consistentMass_) Mv = consistentMass_->getUpperView().selfadjointView<Eigen::Upper>() * free;
+    else Mv = model_.lumpedMass.cwiseProduct(free);
+    model_.zeroFixed(Mv);
+    return Mv;
+}
+
+double ImplicitEuler::calcTotalEnergy(const Eigen::VectorXd& x, const Eigen::VectorXd& v,
+                                      const Eigen::VectorXd& externalForce) const {
+    Eigen::VectorXd fext = externalForce;
+    model_.zeroFixed(fext);
+    return 0.5 * v.dot(applyMass(v)) + model_.calcStrainEnergy(x) - fext.dot(x);
+}
+
+void ImplicitEuler::step(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& externalForce, double h) {
+    const double alpha = settings_.rayleighMass, beta = settings_.rayleighStiffness;
+    const double massFactor = 1.0 / (h * h) + alpha / h, stiffnessFactor = 1.0 + beta / h;
+    Eigen::VectorXd fext = externalForce;
+    model_.zeroFixed(fext);
+    const double scale = std::max(fext.norm(), 1.0);
+    Eigen::VectorXd xNew = x, f, R, dx;
+    NewtonReport report;
+    try {
+        for (int iteration = 1; iteration <= settings_.newtonIterations; ++iteration) {
+            // R(x) = f_ext + f_int(x) - beta K (x - x_n)/h - M ((1/h^2 + alpha/h)(x - x_n) - v_n/h)
+            model_.calcInternalForce(xNew, f);
+            model_.assembleStiffness(xNew, 1.0, A_);
+            Eigen::VectorXd u = xNew - x;
+            Eigen::VectorXd Ku = A_.getUpperView().selfadjointView<Eigen::Upper>() * u;
+            R = fext + f - (beta / h) * Ku - applyMass(massFactor * u - v / h);
+            model_.zeroFixed(R);
+            report.residualHistory.push_back(R.norm());
+            if (iteration > 1 && R.norm() <= settings_.residualTolerance * scale) break;
+            ++report.iterations;
+            // A = (1/h^2 + alpha/h) M + (1 + beta/h) K
+            A_.scale(stiffnessFactor);
+            if (consistentMass_) A_.addScaled(massFactor, *consistentMass_);
+            else A_.addDiagonal(model_.lumpedMass, massFactor);
+            solver_.factorize(A_);
+            dx = solver_.solve(R);
+            xNew += dx;
+        }
+    } catch (const NotPositiveDefiniteError& e) {
+        throw NewtonError(std::string("the implicit Euler system matrix is not positive definite (") + e.what() + ")", report);
+    } catch (const InvertedElementError& e) {
+        throw NewtonError(std::string("implicit Euler: ") + e.what(), report);
+    }
+    v = (xNew - x) / h;
+    model_.zeroFixed(v);
+    x = xNew;
+}
+
+}  // namespace soro::fem

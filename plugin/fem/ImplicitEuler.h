@@ -1,0 +1,47 @@
+#pragma once
+// Backward Euler for a soft body with Rayleigh damping (numerics layer, EulerImplicitSolver in
+// scenes). One step of size h from (x_n, v_n):
+//   M (v - v_n)/h = f_ext + f_int(x) - D v,   x = x_n + h v,   D = alpha M + beta K(x)
+// solved for x by Newton on
+//   R(x) = f_ext + f_int(x) - D (x - x_n)/h - M ((x - x_n)/h - v_n)/h = 0,
+//   A dx = R,  A = M/h^2 + D/h + K = (1/h^2 + alpha/h) M + (1 + beta/h) K.
+// newtonIterations = 1 is the classic linearized implicit Euler (SOFA's EulerImplicitSolver); more
+// iterations converge the step (stopping early when ||R|| <= residualTolerance * max(||f_ext||, 1 mN)).
+// Undamped (alpha = beta = 0), a converged step never increases the total energy
+// 1/2 v.M v + W(x) - f_ext.x (backward Euler is dissipative). Fixed DOFs keep x and have v = 0.
+#include "fem/CholmodSolver.h"
+#include "fem/SoftBodyModel.h"
+#include "fem/StaticNewton.h"
+
+namespace soro::fem {
+
+struct ImplicitEulerSettings {
+    double rayleighMass = 0.0;       // alpha, 1/s
+    double rayleighStiffness = 0.0;  // beta, s
+    int newtonIterations = 1;
+    double residualTolerance = 1e-10;
+};
+
+class ImplicitEuler {
+public:
+    // Throws std::invalid_argument if the model has no mass.
+    ImplicitEuler(const SoftBodyModel& model, ImplicitEulerSettings settings);
+    // Advances x, v (3n each) by h (s). Throws NewtonError (x, v unchanged) if A is not positive
+    // definite or an element becomes undefined.
+    void step(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& externalForce, double h);
+    // M v (kg.mm/s) with the body's mass (lumped or consistent), fixed DOFs zeroed.
+    Eigen::VectorXd applyMass(const Eigen::VectorXd& v) const;
+    // 1/2 v.M v + W(x) - f_ext.x
+    double calcTotalEnergy(const Eigen::VectorXd& x, const Eigen::VectorXd& v, const Eigen::VectorXd& externalForce) const;
+    CholmodSolver& updFactor() { return solver_; }
+    SparseAssembler& updMatrix() { return A_; }
+
+private:
+    const SoftBodyModel& model_;
+    ImplicitEulerSettings settings_;
+    SparseAssembler A_;
+    std::unique_ptr<SparseAssembler> consistentMass_;  // when the mass is consistent
+    CholmodSolver solver_;
+};
+
+}  // namespace soro::fem

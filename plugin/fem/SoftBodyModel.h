@@ -1,0 +1,42 @@
+#pragma once
+// What the soft-body solvers know about one body, fixed once the scene is built (numerics layer).
+//
+//   W(x)      = sum of the force fields' strain energies + 1/2 sum_i k_i (x_i - x_rest,i)^2
+//   f_int(x)  = -dW/dx                     (elastic and rest-spring forces on the nodes, mN)
+//   K(x)      = d2W/dx2                    (tangent stiffness, mN/mm)
+//   Pi(x)     = W(x) - f_ext . x           (total potential energy, mN.mm)
+// Equilibrium (Eq. 1 of the seed paper without actuators): r(x) = f_ext + f_int(x) = 0 on the free
+// DOFs. Fixed DOFs (FixedConstraint) keep their value; vectors are 3n, node-major (3*node + axis).
+#include "fem/ForceField.h"
+#include "fem/SparseAssembler.h"
+#include "fem/TetMass.h"
+
+#include <Eigen/Core>
+
+namespace soro::fem {
+
+struct SoftBodyModel {
+    int nodeCount = 0;
+    std::vector<Tet> tetrahedra;                    // the element pattern shared by force fields and masses
+    std::vector<const ForceField*> forceFields;     // not owned
+    Eigen::VectorXd lumpedMass;                     // 3n, kg per DOF (empty: no mass)
+    const MeshMatrixMass* consistentMass = nullptr; // used instead of lumpedMass in M when set and not lumped
+    std::vector<int> fixedDofs;                     // 3*node + axis
+    Eigen::VectorXd restPositions;                  // 3n, mm (for rest springs)
+    Eigen::VectorXd restSpringStiffness;            // 3n, mN/mm per DOF (empty: none)
+
+    int size() const { return 3 * nodeCount; }
+    bool hasMass() const { return lumpedMass.size() > 0; }
+    // Strain energy W(x) (+infinity where a force field is undefined, e.g. an inverted NeoHookean element).
+    double calcStrainEnergy(const Eigen::VectorXd& x) const;
+    // f = f_int(x); throws what the force fields throw (InvertedElementError).
+    void calcInternalForce(const Eigen::VectorXd& x, Eigen::VectorXd& f) const;
+    // A = kScale * K(x) (+ the rest springs), into an assembler built by makeAssembler() (values set, not added).
+    void assembleStiffness(const Eigen::VectorXd& x, double kScale, SparseAssembler& A) const;
+    // The assembler of this body's pattern and fixed DOFs.
+    SparseAssembler makeAssembler() const;
+    // Zeroes the fixed DOFs of v.
+    void zeroFixed(Eigen::VectorXd& v) const;
+};
+
+}  // namespace soro::fem

@@ -1,0 +1,93 @@
+#include "softbody/BoundaryConditions.h"
+
+#include "core/Scene.h"
+#include "softbody/MechanicalObject.h"
+
+#include <numeric>
+
+namespace soro {
+
+namespace {
+
+// Node indices of an attribute, checked against the body (default: every node).
+std::vector<int> checkedNodes(const Component& user, const Attr<std::vector<int>>& indices, int nodeCount, bool allByDefault) {
+    if (!indices.isSet() && allByDefault) {
+        std::vector<int> all(nodeCount);
+        std::iota(all.begin(), all.end(), 0);
+        return all;
+    }
+    for (int i : indices.get())
+        if (i >= nodeCount)
+            user.fail(indices, "index " + std::to_string(i) + " is out of range (the body has " + std::to_string(nodeCount) + " nodes)");
+    return indices.get();
+}
+
+}  // namespace
+
+void FixedConstraint::init(Scene& scene) {
+    checkedNodes(*this, indices, findNodeMechanicalObject(*this, scene).getNodeCount(), false);
+    if (indices.get().empty()) fail(indices, "no node to fix (an empty list; check the BoxROI it comes from)");
+}
+
+void FixedConstraint::addFixedDofs(std::vector<int>& dofs) const {
+    for (int node : indices.get())
+        for (int axis = 0; axis < 3; ++axis) dofs.push_back(3 * node + axis);
+}
+
+void BoxROI::init(Scene& scene) {
+    if (box.get().empty() || box.get().size() % 6 != 0)
+        fail(box, "expected 6 numbers per box (xmin ymin zmin xmax ymax zmax), got " + std::to_string(box.get().size()));
+    const auto& b = box.get();
+    for (size_t k = 0; k < b.size(); k += 6)
+        for (int axis = 0; axis < 3; ++axis)
+            if (b[k + axis] > b[k + 3 + axis])
+                fail(box, "box " + std::to_string(k / 6) + ": min " + formatValue(b[k + axis]) + " > max " + formatValue(b[k + 3 + axis]) +
+                              " along " + "xyz"[axis]);
+    std::vector<Vec3> points = position.get();
+    if (!position.isSet()) points = findNodeMechanicalObject(*this, scene).rest_position.get();
+    // A point is selected when it lies inside (or on the boundary of) any box.
+    std::vector<int> inside;
+    for (size_t i = 0; i < points.size(); ++i)
+        for (size_t k = 0; k < b.size(); k += 6) {
+            const Vec3& p = points[i];
+            if (p.x() >= b[k] && p.y() >= b[k + 1] && p.z() >= b[k + 2] && p.x() <= b[k + 3] && p.y() <= b[k + 4] && p.z() <= b[k + 5]) {
+                inside.push_back(static_cast<int>(i));
+                break;
+            }
+        }
+    indices.set(inside);
+}
+
+void ConstantForceField::init(Scene& scene) {
+    int n = findNodeMechanicalObject(*this, scene).getNodeCount();
+    nodes_ = checkedNodes(*this, indices, n, true);
+    if (forces.isSet() == totalForce.isSet()) fail("give exactly one of forces and totalForce");
+    if (nodes_.empty()) fail(indices, "no node to load");
+    if (totalForce.isSet()) {
+        nodeForces_.assign(nodes_.size(), totalForce.get() / static_cast<double>(nodes_.size()));
+    } else if (forces.get().size() == 1) {
+        nodeForces_.assign(nodes_.size(), forces.get()[0]);
+    } else if (forces.get().size() == nodes_.size()) {
+        nodeForces_ = forces.get();
+    } else {
+        fail(forces, "expected 1 force or one per index (" + std::to_string(nodes_.size()) + "), got " + std::to_string(forces.get().size()));
+    }
+}
+
+void ConstantForceField::addExternalForce(Eigen::VectorXd& f) const {
+    for (size_t i = 0; i < nodes_.size(); ++i) f.segment<3>(3 * nodes_[i]) += nodeForces_[i];
+}
+
+void RestShapeSpringsForceField::init(Scene& scene) {
+    nodes_ = checkedNodes(*this, indices, findNodeMechanicalObject(*this, scene).getNodeCount(), true);
+    const auto& k = stiffness.get();
+    if (k.size() == 1) nodeStiffness_.assign(nodes_.size(), k[0]);
+    else if (k.size() == nodes_.size()) nodeStiffness_ = k;
+    else fail(stiffness, "expected 1 value or one per index (" + std::to_string(nodes_.size()) + "), got " + std::to_string(k.size()));
+}
+
+void RestShapeSpringsForceField::addRestStiffness(Eigen::VectorXd& k) const {
+    for (size_t i = 0; i < nodes_.size(); ++i) k.segment<3>(3 * nodes_[i]).array() += nodeStiffness_[i];
+}
+
+}  // namespace soro

@@ -1,0 +1,41 @@
+#include "softbody/Masses.h"
+
+#include "core/Scene.h"
+#include "softbody/MechanicalObject.h"
+#include "softbody/MeshTopology.h"
+
+namespace soro {
+
+namespace {
+void addPerNode(const std::vector<double>& nodeMass, Eigen::VectorXd& m) {
+    for (size_t i = 0; i < nodeMass.size(); ++i) m.segment<3>(3 * i).array() += nodeMass[i];
+}
+}  // namespace
+
+void UniformMass::init(Scene& scene) {
+    int n = findNodeMechanicalObject(*this, scene).getNodeCount();
+    if (totalMass.isSet() == vertexMass.isSet()) fail("give exactly one of totalMass and vertexMass");
+    nodeMass_ = totalMass.isSet() ? fem::calcUniformTotalMass(n, totalMass.get()) : fem::calcUniformVertexMass(n, vertexMass.get());
+}
+
+void UniformMass::addLumpedMass(Eigen::VectorXd& m) const { addPerNode(nodeMass_, m); }
+
+void MeshMatrixMass::init(Scene& scene) {
+    MechanicalObject& body = findNodeMechanicalObject(*this, scene);
+    const MeshSource* mesh = findNodeMesh(*this, scene);
+    if (!mesh || mesh->getTetrahedra().empty()) fail("needs tetrahedra: add a MeshTopology (or a mesh loader) to its node");
+    size_t n = massDensity.get().size();
+    if (n != 1 && n != mesh->getTetrahedra().size())
+        fail(massDensity, "expected 1 value or one per tetrahedron (" + std::to_string(mesh->getTetrahedra().size()) + "), got " +
+                              std::to_string(n));
+    try {
+        mass_ = std::make_unique<fem::MeshMatrixMass>(fem::TetElements(body.getRestPositions(), mesh->getTetrahedra()),
+                                                      massDensity.get(), lumping.get());
+    } catch (const std::invalid_argument& e) {
+        fail(e.what());
+    }
+}
+
+void MeshMatrixMass::addLumpedMass(Eigen::VectorXd& m) const { addPerNode(mass_->calcLumpedMass(), m); }
+
+}  // namespace soro

@@ -1,0 +1,101 @@
+#include "softbody/MechanicalObject.h"
+
+#include "core/Scene.h"
+#include "core/SystemBuilder.h"
+#include "mesh/MeshReader.h"
+#include "softbody/MeshSource.h"
+
+#include <ostream>
+
+namespace soro {
+
+// Simbody prints values in some diagnostics; a summary is enough.
+std::ostream& operator<<(std::ostream& out, const SoftBodyState& s) {
+    return out << "SoftBodyState(" << s.x.size() / 3 << " nodes)";
+}
+
+// A Force::Custom that applies no force: it exists to allocate, in realizeTopology, the discrete
+// variable that holds the body's x and v (the Simbody idiom for state owned by a force element).
+class MechanicalObject::StateVariable : public SimTK::Force::Custom::Implementation {
+public:
+    StateVariable(SimTK::GeneralForceSubsystem& forces, SoftBodyState initial) : forces_(forces), initial_(std::move(initial)) {}
+    void realizeTopology(SimTK::State& state) const override {
+        index_ = forces_.allocateDiscreteVariable(state, SimTK::Stage::Position, new SimTK::Value<SoftBodyState>(initial_));
+    }
+    void calcForce(const SimTK::State&, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<SimTK::Vec3>&,
+                   SimTK::Vector&) const override {}
+    SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+    const SoftBodyState& get(const SimTK::State& state) const {
+        return SimTK::Value<SoftBodyState>::downcast(forces_.getDiscreteVariable(state, index_)).get();
+    }
+    SoftBodyState& upd(SimTK::State& state) const {
+        return SimTK::Value<SoftBodyState>::updDowncast(forces_.updDiscreteVariable(state, index_)).upd();
+    }
+
+private:
+    SimTK::GeneralForceSubsystem& forces_;
+    SoftBodyState initial_;
+    mutable SimTK::DiscreteVariableIndex index_;  // set once by realizeTopology
+};
+
+void MechanicalObject::init(Scene& scene) {
+    // Positions: from the mesh or the list.
+    std::vector<Vec3> points;
+    if (src.get()) {
+        auto* mesh = dynamic_cast<const MeshSource*>(src.get());
+        if (!mesh) fail(src, "'" + src.getLinkText() + "' is " + src->describe() + ", not a mesh (MeshLoader or MeshTopology)");
+        if (position.isSet()) fail(position, "give either src or position, not both");
+        scene.requireInitialized(*src.get());
+        points = mesh->getPositions();
+    } else {
+        points = position.get();
+    }
+    if (points.empty()) fail("has no nodes: give src=\"@loader\" or position=\"@loader.position\"");
+    // The transform, SOFA's order: scale, rotate (x, y, z), translate.
+    Vec3 angles = rotation.get() + Vec3(rx.get(), ry.get(), rz.get());
+    Vec3 shift = translation.get() + Vec3(dx.get(), dy.get(), dz.get());
+    mesh::transformPoints(points, Vec3::Constant(scale.get()), angles, shift);
+    rest_position.set(points);
+    rest_.resize(3 * static_cast<Eigen::Index>(points.size()));
+    for (size_t i = 0; i < points.size(); ++i) rest_.segment<3>(3 * i) = points[i];
+    // Initial velocities: none, one for all, or one per node.
+    const auto& given = velocity.get();
+    initialVelocity_ = Eigen::VectorXd::Zero(rest_.size());
+    if (given.size() == 1) {
+        for (size_t i = 0; i < points.size(); ++i) initialVelocity_.segment<3>(3 * i) = given[0];
+    } else if (given.size() == points.size()) {
+        for (size_t i = 0; i < points.size(); ++i) initialVelocity_.segment<3>(3 * i) = given[i];
+    } else if (!given.empty()) {
+        fail(velocity, "expected 1 or " + std::to_string(points.size()) + " velocities, got " + std::to_string(given.size()));
+    }
+}
+
+void MechanicalObject::addToSystem(SystemBuilder& builder) {
+    auto* variable = new StateVariable(builder.updForces(), SoftBodyState{rest_, initialVelocity_});
+    SimTK::Force::Custom(builder.updForces(), variable);  // the force subsystem owns it
+    variable_ = variable;
+}
+
+void MechanicalObject::initializeState(const SystemBuilder&, SimTK::State& state) const {
+    SoftBodyState& s = updState(state);
+    s.x = rest_;
+    s.v = initialVelocity_;
+}
+
+const SoftBodyState& MechanicalObject::getState(const SimTK::State& state) const { return variable_->get(state); }
+
+SoftBodyState& MechanicalObject::updState(SimTK::State& state) const { return variable_->upd(state); }
+
+MechanicalObject& findNodeMechanicalObject(const Component& user, Scene& scene) {
+    MechanicalObject* found = nullptr;
+    for (const auto& c : user.getNode()->getComponents())
+        if (auto* mo = dynamic_cast<MechanicalObject*>(c.get())) {
+            if (found) user.fail("the node holds several MechanicalObjects; put each soft body in its own node");
+            found = mo;
+        }
+    if (!found) user.fail("needs a MechanicalObject in its node (" + user.getNode()->getPath() + ")");
+    scene.requireInitialized(*found);
+    return *found;
+}
+
+}  // namespace soro

@@ -1,0 +1,20 @@
+#pragma once
+// Dynamic soft body: backward Euler with Rayleigh damping D = rayleighMass M + rayleighStiffness K
+// (fem/ImplicitEuler.h), `substeps` steps of dt/substeps per sample, each with newtonIterations
+// Newton iterations (1: the linearized implicit Euler of SOFA's EulerImplicitSolver).
+#include "solver/SoftBodySolver.h"
+
+namespace soro {
+
+class EulerImplicitSolver : public SoftBodySolver {
+public:
+    Attr<double> rayleighMass{this, "rayleighMass", 0.0, "1/s", "Rayleigh damping coefficient on the mass", Check().nonNegative()};
+    Attr<double> rayleighStiffness{this, "rayleighStiffness", 0.0, "s", "Rayleigh damping coefficient on the stiffness", Check().nonNegative()};
+    Attr<int> newtonIterations{this, "newtonIterations", 1, "", "Newton iterations per time step (1: linearized)", Check().atLeast(1)};
+    Attr<int> substeps{this, "substeps", 1, "", "Time steps per sample (h = dt / substeps)", Check().atLeast(1)};
+
+    void init(Scene& scene) override;
+    std::unique_ptr<SampleTask> makeSampleTask(const RunContext& context) const override;
+};
+
+}  // namespace soro

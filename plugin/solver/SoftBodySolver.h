@@ -1,0 +1,33 @@
+#pragma once
+// Common part of the soft-body solvers (StaticSolver, EulerImplicitSolver): they gather the
+// components of their node by role (softbody/SoftBodyParts.h) into one fem::SoftBodyModel, add
+// gravity from the node context on the lumped masses, and advance the node's MechanicalObject at
+// every sample (phase Solve, before controllers and outputs). The initial sample (k = 0) is the
+// initial state; solving starts at k = 1.
+#include "core/Component.h"
+#include "fem/SoftBodyModel.h"
+
+namespace soro {
+
+class MechanicalObject;
+
+class SoftBodySolver : public Component {
+public:
+    void init(Scene& scene) override;
+    const fem::SoftBodyModel& getModel() const { return model_; }
+    const MechanicalObject& getBody() const { return *body_; }
+    // f_ext (3n, mN): gravity on the lumped masses plus the constant loads; fixed DOFs included.
+    const Eigen::VectorXd& getExternalForce() const { return externalForce_; }
+    // BLAS threads from the node's SparseLDLSolver (1 without one).
+    int getBlasThreads() const { return blasThreads_; }
+
+protected:
+    MechanicalObject* body_ = nullptr;
+
+private:
+    fem::SoftBodyModel model_;
+    Eigen::VectorXd externalForce_;
+    int blasThreads_ = 1;
+};
+
+}  // namespace soro
