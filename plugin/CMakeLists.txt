@@ -19,7 +19,8 @@ function(soro_numerics_library name)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
   target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/plugin>)
   target_link_libraries(${name} PUBLIC Eigen3::Eigen)
-  target_link_libraries(soro PRIVATE $<BUILD_INTERFACE:${name}>)
+  # Whole archive: everything in it is part of libsoro's API (tests and plugins call it directly).
+  target_link_libraries(soro PRIVATE "$<BUILD_INTERFACE:$<LINK_LIBRARY:WHOLE_ARCHIVE,${name}>>")
 endfunction()
 
 target_include_directories(soro PUBLIC

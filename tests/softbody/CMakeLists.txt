@@ -1,0 +1,1 @@
+soro_add_test(softbody_tests test_softbody.cpp)

@@ -1,0 +1,121 @@
+// Soft bodies in scenes: loading, solving against a second method, state copy and reset.
+#include "../core/SceneTestUtil.h"
+#include "SoftTestUtil.h"
+
+#include "fem/CholmodSolver.h"
+#include <Eigen/Dense>
+#include "fem/LinearTetrahedronFEM.h"
+#include "softbody/MechanicalObject.h"
+#include "solver/Simulation.h"
+
+using namespace soro;
+using namespace soro::test;
+
+namespace {
+
+// A 100 x 10 x 10 mm cantilever clamped at x = 0 with a tip load, in the given method.
+std::string cantileverScene(const std::string& mesh, const std::string& forceField, const std::string& solver) {
+    return R"(<Node name="root" gravity="0 0 0" dt="0.01">
+    <Node name="Beam">
+        <MeshLoader name="loader" filename=")" + mesh + R"("/>
+        <MeshTopology name="topology" src="@loader"/>
+        <MechanicalObject name="dofs" src="@loader"/>
+        )" + forceField + R"(
+        <UniformMass totalMass="0.01"/>
+        <BoxROI name="clamp" box="-1 -1 -1 0.001 11 11"/>
+        <FixedConstraint indices="@clamp.indices"/>
+        <BoxROI name="tip" box="99.999 -1 -1 101 11 11"/>
+        <ConstantForceField indices="@tip.indices" totalForce="0 0 -1"/>
+        )" + solver + R"(
+    </Node>
+</Node>)";
+}
+
+std::filesystem::path beamMesh(int nx, int ny, int nz) {
+    auto dir = freshDirectory("beam-mesh-" + std::to_string(nx));
+    auto path = dir / "beam.vtk";
+    writeBoxVtk(path.string(), fem::Vec3(100, 10, 10), nx, ny, nz);
+    return path;
+}
+
+Eigen::VectorXd runAndGetPositions(Scene& scene, long samples) {
+    Simulation simulation(scene);
+    RunOptions options;
+    options.samples = samples;
+    options.outputDirectory = freshDirectory("soft-run").string();
+    simulation.run(options);
+    auto* body = dynamic_cast<MechanicalObject*>(scene.findComponent("Beam/dofs"));
+    return body->getState(simulation.getState()).x;
+}
+
+}  // namespace
+
+TEST(SoftBody, LinearStaticCantileverMatchesADirectSolve) {
+    auto mesh = beamMesh(10, 2, 2);
+    auto scene = Scene::loadText(cantileverScene(mesh.string(),
+                                                 R"(<TetrahedronFEMForceField method="small" youngModulus="150" poissonRatio="0.45"/>)",
+                                                 "<StaticSolver/>"),
+                                 "cantilever.xml");
+    Eigen::VectorXd x = runAndGetPositions(*scene, 1);
+
+    // Second method: assemble K0 directly and solve K0 u = f with an Eigen dense LDLT.
+    fem::TetMesh box = fem::makeBoxMesh(fem::Vec3(100, 10, 10), 10, 2, 2);
+    fem::LinearTetrahedronFEM linear(box.points, box.tetrahedra, 150.0, 0.45);
+    const int n = static_cast<int>(box.points.size());
+    struct Dense : fem::ElementMatrixSink {
+        Eigen::MatrixXd K;
+        void addElementMatrix(const fem::Tet& t, const fem::Mat12& Ke) override {
+            for (int a = 0; a < 4; ++a)
+                for (int b = 0; b < 4; ++b) K.block<3, 3>(3 * t[a], 3 * t[b]) += Ke.block<3, 3>(3 * a, 3 * b);
+        }
+    } dense;
+    dense.K = Eigen::MatrixXd::Zero(3 * n, 3 * n);
+    Eigen::VectorXd rest(3 * n), f = Eigen::VectorXd::Zero(3 * n);
+    for (int i = 0; i < n; ++i) rest.segment<3>(3 * i) = box.points[i];
+    linear.addStiffness(rest, dense);
+    std::vector<int> freeDofs;
+    int tipNodes = 0;
+    for (int i = 0; i < n; ++i) tipNodes += box.points[i].x() > 99.999;
+    for (int i = 0; i < n; ++i) {
+        if (box.points[i].x() > 99.999) f[3 * i + 2] = -1.0 / tipNodes;
+        if (box.points[i].x() > 0.001)
+            for (int a = 0; a < 3; ++a) freeDofs.push_back(3 * i + a);
+    }
+    Eigen::MatrixXd Kff(freeDofs.size(), freeDofs.size());
+    Eigen::VectorXd ff(freeDofs.size());
+    for (size_t r = 0; r < freeDofs.size(); ++r) {
+        ff[r] = f[freeDofs[r]];
+        for (size_t c = 0; c < freeDofs.size(); ++c) Kff(r, c) = dense.K(freeDofs[r], freeDofs[c]);
+    }
+    Eigen::VectorXd uf = Kff.ldlt().solve(ff);
+    Eigen::VectorXd u = Eigen::VectorXd::Zero(3 * n);
+    for (size_t r = 0; r < freeDofs.size(); ++r) u[freeDofs[r]] = uf[r];
+    Eigen::VectorXd displacement = x - rest;
+    EXPECT_GT(u.cwiseAbs().maxCoeff(), 1e-3);
+    EXPECT_LT((displacement - u).cwiseAbs().maxCoeff(), 1e-9 * u.cwiseAbs().maxCoeff());
+}
+
+TEST(SoftBody, CopiedStateRestoresTheSoftBody) {
+    auto mesh = beamMesh(6, 1, 1);
+    auto scene = Scene::loadText(cantileverScene(mesh.string(),
+                                                 R"(<TetrahedronFEMForceField method="large" youngModulus="150" poissonRatio="0.45"/>)",
+                                                 R"(<EulerImplicitSolver rayleighStiffness="0.01"/>)"),
+                                 "dynamic.xml");
+    auto* body = dynamic_cast<MechanicalObject*>(scene->findComponent("Beam/dofs"));
+    Simulation simulation(*scene);
+    RunOptions options;
+    options.samples = 5;
+    options.outputDirectory = freshDirectory("soft-copy").string();
+    simulation.run(options);
+    SimTK::State saved = simulation.getState();
+    simulation.run(options);
+    Eigen::VectorXd x1 = body->getState(simulation.getState()).x, v1 = body->getState(simulation.getState()).v;
+    simulation.setState(saved);
+    simulation.run(options);
+    EXPECT_TRUE(body->getState(simulation.getState()).x == x1);
+    EXPECT_TRUE(body->getState(simulation.getState()).v == v1);
+    EXPECT_GT((x1 - body->getRestPositions()).norm(), 1e-3);
+    // Reset: back to the rest shape.
+    simulation.reset();
+    EXPECT_TRUE(body->getState(simulation.getState()).x == body->getRestPositions());
+}
