@@ -5,6 +5,7 @@
 #include "fem/CholmodSolver.h"
 #include <Eigen/Dense>
 #include "fem/LinearTetrahedronFEM.h"
+#include "softbody/BoundaryConditions.h"
 #include "softbody/MechanicalObject.h"
 #include "solver/Simulation.h"
 
@@ -118,4 +119,66 @@ TEST(SoftBody, CopiedStateRestoresTheSoftBody) {
     // Reset: back to the rest shape.
     simulation.reset();
     EXPECT_TRUE(body->getState(simulation.getState()).x == body->getRestPositions());
+}
+
+TEST(SoftBody, DiamondMeshLoadsWithTheSoftRobotsTransform) {
+    // Reference facts (../shared/data/softrobots-diamond/README.md): 1628 nodes, 4147 tetrahedra;
+    // rotated 90 degrees about x then moved +35 mm in z, 58 nodes in the fixed box; the effector
+    // point (0, 0, 125) lies inside the top of the mesh.
+    const std::string mesh = std::string(SORO_SHARED_DIR) + "/data/softrobots-diamond/diamond.vtk";
+    if (!std::filesystem::exists(mesh)) GTEST_SKIP() << "Diamond mesh not present: " << mesh;
+    auto scene = Scene::loadText(R"(<Node name="root" gravity="0 0 -9810" dt="0.01">
+    <Node name="Diamond">
+        <MeshVTKLoader name="loader" filename=")" + mesh + R"(" rotation="90 0 0" translation="0 0 35"/>
+        <MeshTopology name="topology" src="@loader"/>
+        <MechanicalObject name="dofs" src="@loader"/>
+        <UniformMass totalMass="0.5"/>
+        <TetrahedronFEMForceField method="large" youngModulus="180" poissonRatio="0.45"/>
+        <BoxROI name="base" box="-15 -15 -40 15 15 10"/>
+        <FixedConstraint indices="@base.indices"/>
+        <StaticSolver/>
+    </Node>
+</Node>)",
+                                 "diamond.xml");
+    auto* body = dynamic_cast<MechanicalObject*>(scene->findComponent("Diamond/dofs"));
+    ASSERT_NE(body, nullptr);
+    EXPECT_EQ(body->getNodeCount(), 1628);
+    auto* box = dynamic_cast<BoxROI*>(scene->findComponent("Diamond/base"));
+    EXPECT_EQ(box->indices.get().size(), 58u);
+    double top = -1e9;
+    for (const auto& p : body->rest_position.get()) top = std::max(top, p.z());
+    EXPECT_GT(top, 125.0);
+    // Under its own weight the robot sags (downwards) by a finite amount.
+    Simulation simulation(*scene);
+    RunOptions options;
+    options.samples = 1;
+    options.outputDirectory = freshDirectory("diamond").string();
+    simulation.run(options);
+    Eigen::VectorXd u = body->getState(simulation.getState()).x - body->getRestPositions();
+    double sag = 0;
+    for (int i = 0; i < body->getNodeCount(); ++i) sag = std::min(sag, u[3 * i + 2]);
+    EXPECT_LT(sag, -0.01);
+    EXPECT_GT(sag, -50.0);
+}
+
+TEST(SoftBody, RigidAndSoftBodiesRunTogether) {
+    // A pendulum and a dynamic beam in one scene, stepped at the same sampling period: each
+    // behaves as it does alone.
+    auto mesh = beamMesh(6, 1, 1);
+    std::string soft = cantileverScene(mesh.string(),
+                                       R"(<TetrahedronFEMForceField method="small" youngModulus="150" poissonRatio="0.45"/>)",
+                                       R"(<EulerImplicitSolver/>)");
+    std::string pendulum = R"(
+    <Node name="Pendulum">
+        <RigidBody name="bob" mass="1" position="0 0 -500"/>
+        <PinJoint name="hinge" child="@bob" location="0 0 500" axis="0 1 0" angle="5"/>
+    </Node>
+    <WriteState filename="rigid.csv"/>
+</Node>)";
+    std::string both = soft.substr(0, soft.rfind("</Node>")) + pendulum;
+    auto scene = Scene::loadText(both, "both.xml");
+    auto alone = Scene::loadText(soft, "soft.xml");
+    Eigen::VectorXd x1 = runAndGetPositions(*scene, 10), x2 = runAndGetPositions(*alone, 10);
+    EXPECT_TRUE(x1 == x2);
+    EXPECT_GT((x1 - dynamic_cast<MechanicalObject*>(alone->findComponent("Beam/dofs"))->getRestPositions()).norm(), 1e-6);
 }
