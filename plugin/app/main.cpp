@@ -47,6 +47,12 @@ void printDiagnostics(const soro::SceneError& e) {
     for (const auto& d : e.diagnostics()) std::cerr << d.str() << "\n";
 }
 
+// Notes found while building (e.g. mesh cells dropped), unless quiet.
+void printNotes(const soro::Scene& scene, bool quiet) {
+    if (quiet) return;
+    for (const auto& d : scene.getNotes()) std::cerr << d.str() << "\n";
+}
+
 // "[#####.....]  45%  450/1000  ETA 3.2 s" on one terminal line.
 class ProgressBar {
 public:
@@ -72,6 +78,7 @@ private:
 int runCommand(const CommonOptions& common, std::optional<double> duration, std::optional<long> samples,
                std::string output, bool quiet) {
     std::unique_ptr<soro::Scene> scene = soro::Scene::loadFile(common.scene, makeSceneOptions(common));
+    printNotes(*scene, quiet);
     if (output.empty()) output = (std::filesystem::path("soro-out") / scene->getName()).string();
     soro::Simulation simulation(*scene);
     soro::RunOptions options;
@@ -156,6 +163,7 @@ int main(int argc, char** argv) {
         }
         if (*check) {
             auto scene = soro::Scene::loadFile(common.scene, makeSceneOptions(common));
+            printNotes(*scene, false);
             std::printf("%s: ok (%zu components)\n", common.scene.c_str(), scene->getComponents().size());
             return 0;
         }
