@@ -14,7 +14,7 @@ public:
     Attr<int> substeps{this, "substeps", 1, "", "Time steps per sample (h = dt / substeps)", Check().atLeast(1)};
 
     void init(Scene& scene) override;
-    std::unique_ptr<SampleTask> makeSampleTask(const RunContext& context) const override;
+    std::unique_ptr<SoftBodyStepper> makeStepper(double dt) const override;
 };
 
 }  // namespace soro

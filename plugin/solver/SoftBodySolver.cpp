@@ -23,7 +23,10 @@ void SoftBodySolver::init(Scene& scene) {
     for (const auto& c : getNode()->getComponents()) {
         Component& part = *c;
         if (dynamic_cast<SoftBodySolver*>(&part)) ++solvers;
-        if (&part == this || dynamic_cast<SoftBodySolver*>(&part)) continue;
+        if (&part == this || dynamic_cast<SoftBodySolver*>(&part) || dynamic_cast<SoftBodyDriver*>(&part)) {
+            if (dynamic_cast<SoftBodyDriver*>(&part)) drivenByConstraints_ = true;
+            continue;
+        }
         scene.requireInitialized(part);
         if (auto* ff = dynamic_cast<const SoftForceField*>(&part)) {
             const fem::TetForceField& field = ff->getForceField();

@@ -6,6 +6,9 @@
 // initial state; solving starts at k = 1.
 #include "core/Component.h"
 #include "fem/SoftBodyModel.h"
+#include "solver/SoftBodyStepper.h"
+
+#include <memory>
 
 namespace soro {
 
@@ -20,6 +23,12 @@ public:
     const Eigen::VectorXd& getExternalForce() const { return externalForce_; }
     // BLAS threads from the node's SparseLDLSolver (1 without one).
     int getBlasThreads() const { return blasThreads_; }
+    // A per-run stepper for a sampling period dt.
+    virtual std::unique_ptr<SoftBodyStepper> makeStepper(double dt) const = 0;
+    // Without a ConstraintSolver in the node, the solver steps its body itself at every sample;
+    // with one, the ConstraintSolver drives the stepper and this returns nullptr.
+    std::unique_ptr<SampleTask> makeSampleTask(const RunContext& context) const override;
+    bool isDrivenByConstraints() const { return drivenByConstraints_; }
 
 protected:
     MechanicalObject* body_ = nullptr;
@@ -28,6 +37,7 @@ private:
     fem::SoftBodyModel model_;
     Eigen::VectorXd externalForce_;
     int blasThreads_ = 1;
+    bool drivenByConstraints_ = false;
 };
 
 }  // namespace soro

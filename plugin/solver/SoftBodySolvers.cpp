@@ -1,5 +1,5 @@
-// The sample tasks of StaticSolver and EulerImplicitSolver: per-run workspaces (sparse pattern,
-// CHOLMOD analysis and factor) that advance the node's MechanicalObject in the Simbody State.
+// The steppers of StaticSolver and EulerImplicitSolver, and the sample task that steps a soft
+// body on its own (no ConstraintSolver in the node).
 #include "core/Sample.h"
 #include "core/Scene.h"
 #include "fem/ImplicitEuler.h"
@@ -12,22 +12,29 @@ namespace soro {
 
 namespace {
 
-class StaticSolverTask : public SampleTask {
+// Quasi-static: Newton to equilibrium; the operator is K at the equilibrium reached.
+class StaticStepper : public SoftBodyStepper {
 public:
-    explicit StaticSolverTask(const StaticSolver& solver) : solver_(solver), newton_(solver.getModel(), settingsOf(solver)) {
+    explicit StaticStepper(const StaticSolver& solver) : solver_(solver), newton_(solver.getModel(), settingsOf(solver)) {
         fem::setBlasThreads(solver.getBlasThreads());
     }
-    Phase getPhase() const override { return Phase::Solve; }
-    void atSample(const SampleInfo& sample, SimTK::State& state) override {
-        if (sample.index == 0) return;
-        SoftBodyState& body = solver_.getBody().updState(state);
+    void freeMotion(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& load) override {
         try {
-            newton_.solve(body.x, solver_.getExternalForce());
+            newton_.solve(x, load);
         } catch (const fem::NewtonError& e) {
             throw std::runtime_error(solver_.describe() + ": " + e.what() + "; the last converged state is kept");
         }
-        body.v.setZero();
+        v.setZero();
     }
+    fem::CholmodSolver& updOperatorFactor(const Eigen::VectorXd& x) override {
+        try {
+            newton_.factorAt(x);
+        } catch (const fem::NewtonError& e) {
+            throw std::runtime_error(solver_.describe() + ": " + e.what());
+        }
+        return newton_.updFactor();
+    }
+    void correct(Eigen::VectorXd& x, Eigen::VectorXd&, const Eigen::VectorXd& dx) const override { x += dx; }
 
 private:
     static fem::NewtonSettings settingsOf(const StaticSolver& s) {
@@ -43,21 +50,25 @@ private:
     fem::StaticNewton newton_;
 };
 
-class EulerImplicitTask : public SampleTask {
+// Backward Euler, `substeps` steps per sample; the operator is the A of the last step (the
+// linearized implicit step with the constraint force added is then exact in A).
+class ImplicitEulerStepper : public SoftBodyStepper {
 public:
-    EulerImplicitTask(const EulerImplicitSolver& solver, double dt)
+    ImplicitEulerStepper(const EulerImplicitSolver& solver, double dt)
         : solver_(solver), euler_(solver.getModel(), settingsOf(solver)), h_(dt / solver.substeps.get()) {
         fem::setBlasThreads(solver.getBlasThreads());
     }
-    Phase getPhase() const override { return Phase::Solve; }
-    void atSample(const SampleInfo& sample, SimTK::State& state) override {
-        if (sample.index == 0) return;
-        SoftBodyState& body = solver_.getBody().updState(state);
+    void freeMotion(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& load) override {
         try {
-            for (int s = 0; s < solver_.substeps.get(); ++s) euler_.step(body.x, body.v, solver_.getExternalForce(), h_);
+            for (int s = 0; s < solver_.substeps.get(); ++s) euler_.step(x, v, load, h_);
         } catch (const fem::NewtonError& e) {
             throw std::runtime_error(solver_.describe() + ": " + e.what() + "; the last good state is kept");
         }
+    }
+    fem::CholmodSolver& updOperatorFactor(const Eigen::VectorXd&) override { return euler_.updFactor(); }
+    void correct(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& dx) const override {
+        x += dx;
+        v += dx / h_;
     }
 
 private:
@@ -73,19 +84,38 @@ private:
     double h_;
 };
 
+// A soft body alone: free motion under f_ext at every sample k >= 1.
+class SoftBodyTask : public SampleTask {
+public:
+    SoftBodyTask(const SoftBodySolver& solver, double dt) : solver_(solver), stepper_(solver.makeStepper(dt)) {}
+    Phase getPhase() const override { return Phase::Solve; }
+    void atSample(const SampleInfo& sample, SimTK::State& state) override {
+        if (sample.index == 0) return;
+        SoftBodyState& body = solver_.getBody().updState(state);
+        stepper_->freeMotion(body.x, body.v, solver_.getExternalForce());
+    }
+
+private:
+    const SoftBodySolver& solver_;
+    std::unique_ptr<SoftBodyStepper> stepper_;
+};
+
 }  // namespace
 
-std::unique_ptr<SampleTask> StaticSolver::makeSampleTask(const RunContext&) const {
-    return std::make_unique<StaticSolverTask>(*this);
+std::unique_ptr<SampleTask> SoftBodySolver::makeSampleTask(const RunContext&) const {
+    if (drivenByConstraints_) return nullptr;
+    return std::make_unique<SoftBodyTask>(*this, getNode()->getDt());
 }
+
+std::unique_ptr<SoftBodyStepper> StaticSolver::makeStepper(double) const { return std::make_unique<StaticStepper>(*this); }
 
 void EulerImplicitSolver::init(Scene& scene) {
     SoftBodySolver::init(scene);
     if (!getModel().hasMass()) fail("a dynamic soft body needs a mass in its node (UniformMass or MeshMatrixMass)");
 }
 
-std::unique_ptr<SampleTask> EulerImplicitSolver::makeSampleTask(const RunContext&) const {
-    return std::make_unique<EulerImplicitTask>(*this, getNode()->getDt());
+std::unique_ptr<SoftBodyStepper> EulerImplicitSolver::makeStepper(double dt) const {
+    return std::make_unique<ImplicitEulerStepper>(*this, dt);
 }
 
 }  // namespace soro

@@ -19,7 +19,7 @@ public:
     Attr<bool> lineSearch{this, "lineSearch", true, "", "Backtracking line search on the total potential energy"};
     Attr<int> loadSteps{this, "loadSteps", 1, "", "Apply the loads in this many equal increments at each sample", Check().atLeast(1)};
 
-    std::unique_ptr<SampleTask> makeSampleTask(const RunContext& context) const override;
+    std::unique_ptr<SoftBodyStepper> makeStepper(double dt) const override;
 };
 
 }  // namespace soro

@@ -1,0 +1,37 @@
+#pragma once
+// How a soft-body solver advances its body by one sample, split for the constraint solver
+// (design.md, "The step"): free motion under given loads, then a factor of the system operator
+// at the free configuration for compliance solves, then a correction dx (Eq. 9).
+//   static  (StaticSolver):        operator K(x_free);           correction x += dx
+//   dynamic (EulerImplicitSolver): operator A = M/h^2 + D/h + K;  correction x += dx, v += dx/h
+// A stepper is a per-run workspace (sparse pattern, CHOLMOD analysis and factor).
+#include "fem/CholmodSolver.h"
+
+#include <Eigen/Core>
+
+namespace soro {
+
+class SoftBodyStepper {
+public:
+    virtual ~SoftBodyStepper() = default;
+    // Advances (x, v) over one sample under `load` (f_ext plus constraint forces, 3n, mN).
+    // Throws std::runtime_error naming the solver when it fails (the state is then unchanged).
+    virtual void freeMotion(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& load) = 0;
+    // The factor of the operator at the configuration freeMotion reached (refactoring if needed).
+    virtual fem::CholmodSolver& updOperatorFactor(const Eigen::VectorXd& x) = 0;
+    // Applies a correction dx found in constraint space.
+    virtual void correct(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& dx) const = 0;
+};
+
+}  // namespace soro
+
+namespace soro {
+
+// Marker of a component that drives its node's soft-body solver (the ConstraintSolver): the
+// solver then does not step the body on its own.
+class SoftBodyDriver {
+public:
+    virtual ~SoftBodyDriver() = default;
+};
+
+}  // namespace soro
