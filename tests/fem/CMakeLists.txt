@@ -5,4 +5,7 @@ soro_add_numerics_test(fem_tests soro_fem
   test_mass.cpp
   test_sparse_assembler.cpp
   test_sparse_solver.cpp
+  test_barycentric.cpp
+  test_cable.cpp
+  test_boxqp.cpp
 )
