@@ -1,5 +1,6 @@
 target_sources(soro PRIVATE
   MeshLoader.cpp
+  VTKExporter.cpp
   WriteState.cpp
   registerComponents.cpp
 )

@@ -3,14 +3,78 @@
 #include "core/Sample.h"
 #include "core/Scene.h"
 #include "core/StateReporter.h"
+#include "softbody/MechanicalObject.h"
 
 #include <cerrno>
-#include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <map>
+#include <stdexcept>
 
 namespace soro {
+
+// ---- Output helpers shared by the io components ----
+
+std::filesystem::path resolveOutputPath(const RunContext& context, const std::string& filename) {
+    std::filesystem::path path = filename;
+    if (path.is_relative()) path = std::filesystem::path(context.outputDirectory) / path;
+    if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+    return path;
+}
+
+void appendNumber(std::string& text, double v, char separator) {
+    char number[32];
+    std::snprintf(number, sizeof number, "%.17g", v);
+    if (separator != '\0') text += separator;
+    text += number;
+}
+
+OutputFile::OutputFile(const Component& owner, const std::filesystem::path& path) : owner_(owner), path_(path) {
+    file_ = std::fopen(path.string().c_str(), "w");
+    if (!file_) throw std::runtime_error(owner.describe() + ": cannot write '" + path.string() + "': " + std::strerror(errno));
+}
+
+OutputFile::~OutputFile() {
+    if (file_) std::fclose(file_);
+}
+
+void OutputFile::write(const std::string& text) {
+    if (!file_) throw std::runtime_error(owner_.describe() + ": '" + path_.string() + "' is already closed");
+    if (std::fwrite(text.data(), 1, text.size(), file_) != text.size() || std::fflush(file_) != 0)
+        throw std::runtime_error(owner_.describe() + ": write error on '" + path_.string() + "': " + std::strerror(errno));
+}
+
+void OutputFile::close() {
+    if (!file_) return;
+    std::FILE* file = file_;
+    file_ = nullptr;
+    if (std::fclose(file) != 0) throw std::runtime_error(owner_.describe() + ": error closing '" + path_.string() + "'");
+}
+
+void writeFileAtomically(const Component& owner, const std::filesystem::path& path, const std::string& text) {
+    std::filesystem::path temporary = path;
+    temporary += ".tmp";
+    {
+        OutputFile file(owner, temporary);
+        file.write(text);
+        file.close();
+    }
+    std::error_code error;
+    std::filesystem::rename(temporary, path, error);
+    if (error)
+        throw std::runtime_error(owner.describe() + ": cannot rename '" + temporary.string() + "' to '" + path.string() +
+                                 "': " + error.message());
+}
+
+// ---- WriteState ----
+
+void WriteState::init(Scene& scene) {
+    // Soft-body format when the node holds a MechanicalObject (exactly one: checked by the finder).
+    for (const auto& c : getNode()->getComponents())
+        if (dynamic_cast<const MechanicalObject*>(c.get())) softBody_ = &findNodeMechanicalObject(*this, scene);
+    if (at.get() == "end" && every.isSet()) fail(every, "has no effect with at=\"end\" (the last sample only is written)");
+    if (softBody_ && energy.get())
+        fail(energy, "applies to the rigid-body format only; this node holds the soft body " + softBody_->describe());
+}
 
 namespace {
 
@@ -23,54 +87,35 @@ void collectReporters(const Node& node, std::vector<const Component*>& out) {
 class WriteStateTask : public SampleTask {
 public:
     WriteStateTask(const WriteState& component, const RunContext& context)
-        : component_(component), system_(context.scene.getSystem()) {
-        collectReporters(*component.getNode(), reporters_);
-        std::filesystem::path path = component.filename.get();
-        if (path.is_relative()) path = std::filesystem::path(context.outputDirectory) / path;
-        if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-        file_ = std::fopen(path.string().c_str(), "w");
-        if (!file_)
-            throw std::runtime_error(component.describe() + ": cannot write '" + path.string() + "': " + std::strerror(errno));
-        writeHeader(context.scene);
-    }
-    ~WriteStateTask() override {
-        if (file_) std::fclose(file_);
+        : component_(component), system_(context.scene.getSystem()), body_(component.getSoftBody()),
+          atEnd_(component.at.get() == "end"),
+          file_(component, resolveOutputPath(context, component.filename.get())) {
+        if (!body_) collectReporters(*component.getNode(), reporters_);
+        file_.write(makeHeader(context.scene));
     }
     Phase getPhase() const override { return Phase::Output; }
 
     void atSample(const SampleInfo& sample, SimTK::State& state) override {
-        if (sample.index % component_.every.get() != 0) return;
-        values_.clear();
-        values_.push_back(state.getTime());
-        for (const Component* c : reporters_)
-            dynamic_cast<const StateReporter*>(c)->appendColumnValues(system_, state, values_);
-        if (component_.energy.get()) {
-            const SimTK::MultibodySystem& system = system_.getSystem();
-            system.realize(state, SimTK::Stage::Dynamics);
-            double kinetic = system.calcKineticEnergy(state), potential = system.calcPotentialEnergy(state);
-            values_.insert(values_.end(), {kinetic, potential, kinetic + potential});
+        if (atEnd_) {
+            // Keep the values of the latest sample; finish() writes them.
+            takeSnapshot(sample, state);
+        } else if (sample.index % component_.every.get() == 0) {
+            takeSnapshot(sample, state);
+            file_.write(formatSnapshot());
         }
-        // One row, formatted whole, written in one call and flushed: a row is never cut.
-        row_.clear();
-        char number[32];
-        for (size_t i = 0; i < values_.size(); ++i) {
-            std::snprintf(number, sizeof number, "%s%.17g", i ? "," : "", values_[i]);
-            row_ += number;
-        }
-        row_ += "\n";
-        write(row_);
     }
 
     void finish(const SampleInfo&, const SimTK::State&) override {
-        if (file_ && std::fclose(file_) != 0) {
-            file_ = nullptr;
-            throw std::runtime_error(component_.describe() + ": error closing the output file");
+        if (atEnd_ && hasSnapshot_) {
+            hasSnapshot_ = false;
+            file_.write(formatSnapshot());
         }
-        file_ = nullptr;
+        file_.close();
     }
 
 private:
-    void writeHeader(const Scene& scene) {
+    std::string makeHeader(const Scene& scene) const {
+        if (body_) return atEnd_ ? "node,x,y,z,ux,uy,uz\n" : "sample,time,node,x,y,z,ux,uy,uz\n";
         // Component names, or paths where a name occurs twice in the scene.
         std::map<std::string, int> uses;
         for (const Component* c : scene.getComponents()) ++uses[c->getName()];
@@ -80,20 +125,69 @@ private:
             for (const auto& column : dynamic_cast<const StateReporter*>(c)->getColumnNames()) header += "," + prefix + "." + column;
         }
         if (component_.energy.get()) header += ",energy.kinetic,energy.potential,energy.total";
-        write(header + "\n");
+        return header + "\n";
     }
 
-    void write(const std::string& text) {
-        if (std::fwrite(text.data(), 1, text.size(), file_) != text.size() || std::fflush(file_) != 0)
-            throw std::runtime_error(component_.describe() + ": write error: " + std::strerror(errno));
+    // The raw numbers of one sample: the rigid-body row, or the soft body's positions x (3n).
+    void takeSnapshot(const SampleInfo& sample, const SimTK::State& state) {
+        sample_ = sample;
+        hasSnapshot_ = true;
+        values_.clear();
+        if (body_) {
+            const Eigen::VectorXd& x = body_->getState(state).x;
+            values_.assign(x.data(), x.data() + x.size());
+            return;
+        }
+        values_.push_back(state.getTime());
+        for (const Component* c : reporters_)
+            dynamic_cast<const StateReporter*>(c)->appendColumnValues(system_, state, values_);
+        if (component_.energy.get()) {
+            const SimTK::MultibodySystem& system = system_.getSystem();
+            system.realize(state, SimTK::Stage::Dynamics);
+            double kinetic = system.calcKineticEnergy(state), potential = system.calcPotentialEnergy(state);
+            values_.insert(values_.end(), {kinetic, potential, kinetic + potential});
+        }
+    }
+
+    // The rows of the snapshot, each made by the one row writer below.
+    const std::string& formatSnapshot() {
+        text_.clear();
+        if (!body_) {
+            appendRow(values_.data(), values_.size());
+            return text_;
+        }
+        const Eigen::VectorXd& rest = body_->getRestPositions();
+        for (int i = 0; i < body_->getNodeCount(); ++i) {
+            double row[9];
+            size_t n = 0;
+            if (!atEnd_) {
+                row[n++] = static_cast<double>(sample_.index);
+                row[n++] = sample_.time;
+            }
+            row[n++] = i;
+            for (int a = 0; a < 3; ++a) row[n++] = values_[3 * i + a];
+            for (int a = 0; a < 3; ++a) row[n++] = values_[3 * i + a] - rest[3 * i + a];
+            appendRow(row, n);
+        }
+        return text_;
+    }
+
+    // One CSV row: the numbers with 17 significant digits, comma separated.
+    void appendRow(const double* values, size_t count) {
+        for (size_t i = 0; i < count; ++i) appendNumber(text_, values[i], i ? ',' : '\0');
+        text_ += '\n';
     }
 
     const WriteState& component_;
     const SystemBuilder& system_;
+    const MechanicalObject* body_;
+    const bool atEnd_;
+    OutputFile file_;
     std::vector<const Component*> reporters_;
-    std::FILE* file_ = nullptr;
+    SampleInfo sample_;
+    bool hasSnapshot_ = false;
     std::vector<double> values_;
-    std::string row_;
+    std::string text_;
 };
 
 }  // namespace

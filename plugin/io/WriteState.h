@@ -1,23 +1,78 @@
 #pragma once
-// Writes the state of the components of its node (and the nodes below) as CSV, one row per
-// sample or every N samples:
+// Writes state as CSV (docs/outputs.md), in one of two formats chosen by what its node holds.
+//
+// Rigid-body format (the node holds no MechanicalObject): the state of the StateReporters of its
+// node and the nodes below, one row per written sample:
 //   time,<body>.x,<body>.y,<body>.z,<body>.qw,...,<body>.wz[,energy.kinetic,energy.potential,energy.total]
 // Positions in mm, orientations as unit quaternions (w x y z) of World-from-body, velocities in
 // mm/s, angular velocities in rad/s, energies in kg.mm^2/s^2 (= nJ). Columns are named after the
-// component, or after its path when the name is not unique in the scene. Numbers are written with
-// 17 significant digits, so they read back exactly. Each row is written whole and flushed.
+// component, or after its path when the name is not unique in the scene.
+//
+// Soft-body format (the node holds a MechanicalObject): that body only, one row per node per
+// written sample, nodes 0-based in the mesh file's order, u = x - rest (mm):
+//   at="every":  sample,time,node,x,y,z,ux,uy,uz
+//   at="end":    node,x,y,z,ux,uy,uz            (the last sample of the run, written in finish())
+//
+// Either format is written every `every` samples (the initial state included) or, with at="end",
+// once for the last sample of the run. Numbers are written with 17 significant digits, so they
+// read back exactly; the rows of one sample are written whole and flushed.
 #include "core/Component.h"
 
+#include <cstdio>
+#include <filesystem>
+
 namespace soro {
+
+class MechanicalObject;
+struct RunContext;
 
 class WriteState : public Component {
 public:
     Attr<std::string> filename{this, "filename", "state.csv", "", "Output file, relative to the run's output directory"};
-    Attr<int> every{this, "every", 1, "samples", "Write one row every N samples (the initial state is always written)",
+    Attr<std::string> at{this, "at", "every", "", "When to write: every (every N samples) or end (the last sample of the run only)",
+                         Check().oneOf({"every", "end"})};
+    Attr<int> every{this, "every", 1, "samples", "Write every N samples (the initial state is always written); with at=\"every\"",
                     Check().atLeast(1)};
-    Attr<bool> energy{this, "energy", false, "", "Add kinetic, potential and total energy of the multibody system"};
+    Attr<bool> energy{this, "energy", false, "", "Add kinetic, potential and total energy of the multibody system (rigid-body format)"};
 
+    void init(Scene& scene) override;
     std::unique_ptr<SampleTask> makeSampleTask(const RunContext& context) const override;
+
+    // The soft body written (the node's MechanicalObject), or nullptr for the rigid-body format.
+    const MechanicalObject* getSoftBody() const { return softBody_; }
+
+private:
+    const MechanicalObject* softBody_ = nullptr;
 };
+
+// Helpers shared by the output components of io/ (WriteState, VTKExporter).
+
+// `filename` made relative to the run's output directory (unless absolute); creates its parent
+// directories.
+std::filesystem::path resolveOutputPath(const RunContext& context, const std::string& filename);
+
+// Appends `separator` (unless '\0') and v with 17 significant digits ("%.17g").
+void appendNumber(std::string& text, double v, char separator = ',');
+
+// An output file written in whole blocks: write() writes the text in one call and flushes it, so a
+// reader (or a run that stops) never sees a cut row. Errors throw std::runtime_error naming `owner`.
+class OutputFile {
+public:
+    OutputFile(const Component& owner, const std::filesystem::path& path);
+    ~OutputFile();
+    OutputFile(const OutputFile&) = delete;
+    OutputFile& operator=(const OutputFile&) = delete;
+    void write(const std::string& text);
+    void close();  // idempotent; throws when closing fails
+
+private:
+    const Component& owner_;
+    std::filesystem::path path_;
+    std::FILE* file_ = nullptr;
+};
+
+// Writes `text` to `path` through "<path>.tmp" and a rename, so `path` always holds either the
+// previous complete content or the new one.
+void writeFileAtomically(const Component& owner, const std::filesystem::path& path, const std::string& text);
 
 }  // namespace soro

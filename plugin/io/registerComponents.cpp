@@ -1,6 +1,7 @@
 #include "io/registerComponents.h"
 
 #include "io/MeshLoader.h"
+#include "io/VTKExporter.h"
 #include "io/WriteState.h"
 
 namespace soro {
@@ -12,7 +13,8 @@ void registerIoComponents(Registry& r) {
     r.addAlias("MeshGmshLoader", "MeshLoader");
     r.addAlias("MeshSTLLoader", "MeshLoader");
     r.addAlias("MeshOBJLoader", "MeshLoader");
-    r.add<WriteState>("WriteState", "Writes the state of its node's components as CSV at every (or every N-th) sample");
+    r.add<WriteState>("WriteState", "Writes its node's soft body, or the rigid bodies of its subtree, as CSV every N samples or at the end");
+    r.add<VTKExporter>("VTKExporter", "Writes its node's soft body as VTK .vtu files (positions, displacement, von Mises) and a .pvd collection");
 }
 
 }  // namespace soro

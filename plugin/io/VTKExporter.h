@@ -1,0 +1,61 @@
+#pragma once
+// Writes the soft body of its node for ParaView (docs/outputs.md): one VTK XML UnstructuredGrid
+// file per exported sample, `<filename>_<sample>.vtu` (sample zero-padded to 6 digits), and the
+// collection `<filename>.pvd` listing every file written so far with its time:
+//   <VTKFile type="Collection"><Collection><DataSet timestep="t" file="name_000010.vtu"/>...
+// Both relative to the run's output directory. A .vtu holds the node positions x at that sample
+// (mm, the mesh file's node order), the node's tetrahedra (VTK type 10) and the chosen fields:
+//   displacement  point data, 3 components: x - rest (mm)
+//   velocity      point data, 3 components: v (mm/s)
+//   vonMises      cell data: von Mises stress of each tetrahedron (kPa), from
+//                 fem::TetForceField::calcVonMisesStress of the node's force fields; with several
+//                 force fields, the sum of their values (an upper bound of the von Mises stress of
+//                 the summed stresses). An element where a model is undefined (an inverted
+//                 NeoHookean element) is written as -1.
+// ASCII data arrays, 17 significant digits. Each file is written to "<file>.tmp" then renamed,
+// and the .pvd is rewritten completely after every exported sample, so whenever the run stops
+// the .pvd is a complete XML document listing only complete files.
+//
+// Needs a MechanicalObject and a mesh (MeshTopology or MeshLoader) in its node, with the same
+// number of nodes; vonMises also needs a force field on the same tetrahedra.
+#include "core/Component.h"
+
+namespace soro {
+
+class MechanicalObject;
+class MeshSource;
+namespace fem {
+class TetForceField;
+}
+
+class VTKExporter : public Component {
+public:
+    Attr<std::string> filename{this, "filename", "", "",
+                               "Base name of the files: writes BASE_000010.vtu (one per sample) and BASE.pvd, relative to the "
+                               "run's output directory (default: the node's name)"};
+    Attr<int> every{this, "every", 1, "samples", "Export every N samples (the initial state is always exported)", Check().atLeast(1)};
+    Attr<std::vector<std::string>> fields{this, "fields", {"displacement", "vonMises"}, "",
+                                          "Data written with the positions: any of displacement (mm), velocity (mm/s), vonMises (kPa)"};
+
+    void init(Scene& scene) override;
+    std::unique_ptr<SampleTask> makeSampleTask(const RunContext& context) const override;
+
+    // The names accepted in `fields`.
+    static const std::vector<std::string>& getFieldNames();
+
+    // Model data found in init().
+    const MechanicalObject& getBody() const { return *body_; }
+    const MeshSource& getMesh() const { return *mesh_; }
+    const std::vector<const fem::TetForceField*>& getForceFields() const { return forceFields_; }
+    // The base path without extension, relative to the output directory.
+    const std::string& getBaseName() const { return baseName_; }
+    bool hasField(const std::string& field) const;
+
+private:
+    const MechanicalObject* body_ = nullptr;
+    const MeshSource* mesh_ = nullptr;
+    std::vector<const fem::TetForceField*> forceFields_;  // for vonMises only
+    std::string baseName_;
+};
+
+}  // namespace soro
