@@ -36,7 +36,7 @@ target_compile_options(soro PRIVATE -Wall -Wextra)
 
 configure_file(core/Version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/core/Version.h @ONLY)
 
-foreach(layer core multibody softbody solver io mesh fem)
+foreach(layer core multibody softbody solver constraint io mesh fem)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

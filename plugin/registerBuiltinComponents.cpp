@@ -1,4 +1,5 @@
 // Every module of the soro library, in layer order: one line per module.
+#include "constraint/registerComponents.h"
 #include "core/registerComponents.h"
 #include "io/registerComponents.h"
 #include "multibody/registerComponents.h"
@@ -12,6 +13,7 @@ void registerBuiltinComponents(Registry& registry) {
     registerMultibodyComponents(registry);
     registerSoftBodyComponents(registry);
     registerSolverComponents(registry);
+    registerConstraintComponents(registry);
     registerIoComponents(registry);
     registry.setModule("scene");
 }

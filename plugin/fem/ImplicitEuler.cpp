@@ -33,9 +33,28 @@ double ImplicitEuler::calcTotalEnergy(const Eigen::VectorXd& x, const Eigen::Vec
     return 0.5 * v.dot(applyMass(v)) + model_.calcStrainEnergy(x) - fext.dot(x);
 }
 
+void ImplicitEuler::addMassAndDamping(double h) {
+    const double massFactor = 1.0 / (h * h) + settings_.rayleighMass / h, stiffnessFactor = 1.0 + settings_.rayleighStiffness / h;
+    A_.scale(stiffnessFactor);
+    if (consistentMass_) A_.addScaled(massFactor, *consistentMass_);
+    else A_.addDiagonal(model_.lumpedMass, massFactor);
+}
+
+void ImplicitEuler::factorAt(const Eigen::VectorXd& x, double h) {
+    try {
+        model_.assembleStiffness(x, 1.0, A_);
+        addMassAndDamping(h);
+        solver_.factorize(A_);
+    } catch (const NotPositiveDefiniteError& e) {
+        throw NewtonError(std::string("the implicit Euler system matrix is not positive definite (") + e.what() + ")", {});
+    } catch (const InvertedElementError& e) {
+        throw NewtonError(std::string("implicit Euler: ") + e.what(), {});
+    }
+}
+
 void ImplicitEuler::step(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& externalForce, double h) {
     const double alpha = settings_.rayleighMass, beta = settings_.rayleighStiffness;
-    const double massFactor = 1.0 / (h * h) + alpha / h, stiffnessFactor = 1.0 + beta / h;
+    const double massFactor = 1.0 / (h * h) + alpha / h;
     Eigen::VectorXd fext = externalForce;
     model_.zeroFixed(fext);
     const double scale = std::max(fext.norm(), 1.0);
@@ -53,10 +72,7 @@ void ImplicitEuler::step(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::Ve
             report.residualHistory.push_back(R.norm());
             if (iteration > 1 && R.norm() <= settings_.residualTolerance * scale) break;
             ++report.iterations;
-            // A = (1/h^2 + alpha/h) M + (1 + beta/h) K
-            A_.scale(stiffnessFactor);
-            if (consistentMass_) A_.addScaled(massFactor, *consistentMass_);
-            else A_.addDiagonal(model_.lumpedMass, massFactor);
+            addMassAndDamping(h);
             solver_.factorize(A_);
             dx = solver_.solve(R);
             xNew += dx;

@@ -33,10 +33,16 @@ public:
     Eigen::VectorXd applyMass(const Eigen::VectorXd& v) const;
     // 1/2 v.M v + W(x) - f_ext.x
     double calcTotalEnergy(const Eigen::VectorXd& x, const Eigen::VectorXd& v, const Eigen::VectorXd& externalForce) const;
+    // Factor A = (1/h^2 + alpha/h) M + (1 + beta/h) K(x) (for compliance at a given configuration).
+    void factorAt(const Eigen::VectorXd& x, double h);
+    // The factor of the last A (by step or factorAt).
     CholmodSolver& updFactor() { return solver_; }
     SparseAssembler& updMatrix() { return A_; }
 
 private:
+    // A_ = (1/h^2 + alpha/h) M + (1 + beta/h) K, K already assembled in A_.
+    void addMassAndDamping(double h);
+
     const SoftBodyModel& model_;
     ImplicitEulerSettings settings_;
     SparseAssembler A_;

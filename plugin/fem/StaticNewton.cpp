@@ -79,9 +79,19 @@ NewtonReport StaticNewton::solveFrom(Eigen::VectorXd& x, const Eigen::VectorXd& 
             }
             if (iteration == settings_.maxIterations) break;
             ++report.iterations;
-            // Newton direction K dx = r.
+            // Newton direction K dx = r. A full step below the correction tolerance is converged:
+            // the residual is then at round-off level.
             factor(current, report.iterations, report);
             dx_ = solver_.solve(r_);
+            if (dx_.lpNorm<Eigen::Infinity>() <= settings_.correctionTolerance) {
+                current += dx_;
+                model_.calcInternalForce(current, r_);
+                r_ += fext;
+                model_.zeroFixed(r_);
+                report.residualHistory.push_back(r_.norm());
+                converged = std::isfinite(r_.norm());
+                break;
+            }
             // Backtracking on the total potential.
             double alpha = 1.0;
             if (settings_.lineSearch) {
@@ -95,15 +105,6 @@ NewtonReport StaticNewton::solveFrom(Eigen::VectorXd& x, const Eigen::VectorXd& 
                 }
             }
             current += alpha * dx_;
-            // A full step that barely moves is converged (a damped one is not: the line search may be stuck).
-            if (alpha == 1.0 && dx_.lpNorm<Eigen::Infinity>() <= settings_.correctionTolerance) {
-                model_.calcInternalForce(current, r_);
-                r_ += fext;
-                model_.zeroFixed(r_);
-                report.residualHistory.push_back(r_.norm());
-                converged = std::isfinite(r_.norm());
-                break;
-            }
         }
         if (!converged) {
             std::string where = steps > 1 ? " in load step " + std::to_string(step) + "/" + std::to_string(steps) : "";

@@ -6,8 +6,8 @@
 // with a backtracking line search on the total potential Pi = W - f_ext.x (Armijo, halving alpha
 // until Pi(x + alpha dx) <= Pi(x) - 1e-4 alpha r.dx, at most 10 times; an element made undefined
 // by a trial step gives Pi = +inf and is backed off). Converged when ||r||_2 <= residualTolerance *
-// max(||f_ext||_2, ||f_int(x_0)||_2, 1 mN) or, after at least one step, ||alpha dx||_inf <=
-// correctionTolerance (mm). With loadSteps = S the load is applied as f_ext * s/S, s = 1..S.
+// max(||f_ext||_2, ||f_int(x_0)||_2, 1 mN) or when a full Newton step is below correctionTolerance
+// (||dx||_inf, mm: the residual is then at round-off level). With loadSteps = S the load is applied as f_ext * s/S, s = 1..S.
 //
 // The solver object is a workspace: it keeps the sparse pattern, the CHOLMOD analysis and the
 // last factor of K, which the constraint solver reuses for compliance solves (Eq. 4-5).

@@ -1,5 +1,6 @@
 #include "softbody/MechanicalObject.h"
 
+#include "core/DiscreteState.h"
 #include "core/Scene.h"
 #include "core/SystemBuilder.h"
 #include "mesh/MeshReader.h"
@@ -9,34 +10,9 @@
 
 namespace soro {
 
-// Simbody prints values in some diagnostics; a summary is enough.
 std::ostream& operator<<(std::ostream& out, const SoftBodyState& s) {
     return out << "SoftBodyState(" << s.x.size() / 3 << " nodes)";
 }
-
-// A Force::Custom that applies no force: it exists to allocate, in realizeTopology, the discrete
-// variable that holds the body's x and v (the Simbody idiom for state owned by a force element).
-class MechanicalObject::StateVariable : public SimTK::Force::Custom::Implementation {
-public:
-    StateVariable(SimTK::GeneralForceSubsystem& forces, SoftBodyState initial) : forces_(forces), initial_(std::move(initial)) {}
-    void realizeTopology(SimTK::State& state) const override {
-        index_ = forces_.allocateDiscreteVariable(state, SimTK::Stage::Position, new SimTK::Value<SoftBodyState>(initial_));
-    }
-    void calcForce(const SimTK::State&, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<SimTK::Vec3>&,
-                   SimTK::Vector&) const override {}
-    SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
-    const SoftBodyState& get(const SimTK::State& state) const {
-        return SimTK::Value<SoftBodyState>::downcast(forces_.getDiscreteVariable(state, index_)).get();
-    }
-    SoftBodyState& upd(SimTK::State& state) const {
-        return SimTK::Value<SoftBodyState>::updDowncast(forces_.updDiscreteVariable(state, index_)).upd();
-    }
-
-private:
-    SimTK::GeneralForceSubsystem& forces_;
-    SoftBodyState initial_;
-    mutable SimTK::DiscreteVariableIndex index_;  // set once by realizeTopology
-};
 
 void MechanicalObject::init(Scene& scene) {
     // Positions: from the mesh or the list.
@@ -71,9 +47,7 @@ void MechanicalObject::init(Scene& scene) {
 }
 
 void MechanicalObject::addToSystem(SystemBuilder& builder) {
-    auto* variable = new StateVariable(builder.updForces(), SoftBodyState{rest_, initialVelocity_});
-    SimTK::Force::Custom(builder.updForces(), variable);  // the force subsystem owns it
-    variable_ = variable;
+    variable_ = DiscreteState<SoftBodyState>::add(builder, SoftBodyState{rest_, initialVelocity_});
 }
 
 void MechanicalObject::initializeState(const SystemBuilder&, SimTK::State& state) const {

@@ -11,16 +11,18 @@
 
 #include <Eigen/Core>
 
-namespace SimTK {
-class GeneralForceSubsystem;
-}
+#include <iosfwd>
 
 namespace soro {
+
+template <class T>
+class DiscreteState;
 
 struct SoftBodyState {
     Eigen::VectorXd x;  // positions, 3n, mm
     Eigen::VectorXd v;  // velocities, 3n, mm/s
 };
+std::ostream& operator<<(std::ostream& out, const SoftBodyState& s);  // Simbody prints values
 
 class MechanicalObject : public Component {
 public:
@@ -47,12 +49,10 @@ public:
     const SoftBodyState& getState(const SimTK::State& state) const;
     SoftBodyState& updState(SimTK::State& state) const;
 
-    class StateVariable;  // the Simbody side (a Force::Custom that allocates the discrete variable)
-
 private:
     Eigen::VectorXd rest_;
     Eigen::VectorXd initialVelocity_;
-    const StateVariable* variable_ = nullptr;  // owned by the Simbody system
+    const DiscreteState<SoftBodyState>* variable_ = nullptr;  // owned by the Simbody system
 };
 
 // The MechanicalObject of `user`'s node; throws SceneError (at `user`) when there is none or several.

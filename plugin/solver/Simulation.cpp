@@ -46,6 +46,12 @@ void Simulation::reset() {
     lastSample_ = -1;
 }
 
+SampleTask* Simulation::findTask(const Component& component) const {
+    for (const auto& [owner, task] : taskOwners_)
+        if (owner == &component) return task;
+    return nullptr;
+}
+
 void Simulation::setState(const SimTK::State& state) {
     state_ = state;
     lastSample_ = std::lround(state_.getTime() / scene_.getSamplePeriod());
@@ -73,8 +79,12 @@ RunSummary Simulation::run(const RunOptions& options) {
     std::filesystem::create_directories(options.outputDirectory);
     RunContext context{scene_, options.outputDirectory};
     tasks_.clear();
+    taskOwners_.clear();
     for (Component* c : scene_.getComponents())
-        if (auto task = c->makeSampleTask(context)) tasks_.push_back(std::move(task));
+        if (auto task = c->makeSampleTask(context)) {
+            taskOwners_.emplace_back(c, task.get());
+            tasks_.push_back(std::move(task));
+        }
     std::stable_sort(tasks_.begin(), tasks_.end(),
                      [](const auto& a, const auto& b) { return a->getPhase() < b->getPhase(); });
 
@@ -83,7 +93,6 @@ RunSummary Simulation::run(const RunOptions& options) {
     auto finishTasks = [&](const SimTK::State& state) {
         SampleInfo last{lastSample_, state.getTime()};
         for (auto& task : tasks_) task->finish(last, state);
-        tasks_.clear();
         options_ = nullptr;
     };
     try {

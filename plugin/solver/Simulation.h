@@ -52,6 +52,8 @@ public:
     // Back to the scene's initial State (time 0).
     void reset();
     const SimTK::State& getState() const { return state_; }
+    // The task a component made for the current (or last finished) run; nullptr if none.
+    SampleTask* findTask(const Component& component) const;
     // Continue from a State copied earlier from this simulation (or from the scene).
     void setState(const SimTK::State& state);
 
@@ -60,7 +62,8 @@ private:
 
     Scene& scene_;
     SimTK::State state_;
-    std::vector<std::unique_ptr<SampleTask>> tasks_;  // of the current run
+    std::vector<std::unique_ptr<SampleTask>> tasks_;  // of the current run, in phase order
+    std::vector<std::pair<const Component*, SampleTask*>> taskOwners_;
     long lastSample_ = -1;
     const RunOptions* options_ = nullptr;
     long finalSample_ = 0;

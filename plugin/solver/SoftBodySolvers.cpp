@@ -64,8 +64,20 @@ public:
         } catch (const fem::NewtonError& e) {
             throw std::runtime_error(solver_.describe() + ": " + e.what() + "; the last good state is kept");
         }
+        stepFactorIsCurrent_ = true;
     }
-    fem::CholmodSolver& updOperatorFactor(const Eigen::VectorXd&) override { return euler_.updFactor(); }
+    // After a step: the A of that step (the linearized step is exact in it); otherwise A at x.
+    fem::CholmodSolver& updOperatorFactor(const Eigen::VectorXd& x) override {
+        if (!stepFactorIsCurrent_) {
+            try {
+                euler_.factorAt(x, h_);
+            } catch (const fem::NewtonError& e) {
+                throw std::runtime_error(solver_.describe() + ": " + e.what());
+            }
+        }
+        stepFactorIsCurrent_ = false;
+        return euler_.updFactor();
+    }
     void correct(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& dx) const override {
         x += dx;
         v += dx / h_;
@@ -82,6 +94,7 @@ private:
     const EulerImplicitSolver& solver_;
     fem::ImplicitEuler euler_;
     double h_;
+    bool stepFactorIsCurrent_ = false;
 };
 
 // A soft body alone: free motion under f_ext at every sample k >= 1.

@@ -1,0 +1,62 @@
+#pragma once
+// The cable model shared by CableConstraint (direct actuation) and CableActuator (driven by a
+// controller), as SoftRobots shares one cable geometry between its cable components.
+//
+// The cable runs through points of its node's point set (ConstraintPoints), ordered from the
+// pulled end to the anchored end, from a fixed World `pullPoint` (or, with hasPullPoint="false",
+// from its first point). Via points slide without friction:
+//   L(x) = |pullPoint - p_0| + sum_i |p_{i+1} - p_i|,   delta_a = L0 - L(x)  (shortening, mm),
+//   H = -dL/dx (one row on the body DOFs, through the mapping),  lambda = tension (mN).
+// Limits: minForce <= lambda <= maxForce (minForce = 0 by default: a cable cannot push; SOFA's
+// cables are two-sided, give minForce="-1e9" to reproduce SOFA scenes whose idle cables hold their
+// length), -maxNegativeDisp <= delta_a <= maxPositiveDisp, |delta_a(k) - delta_a(k-1)| <=
+// maxDispVariation per sample. Omitted limits are infinite.
+#include "constraint/ConstraintPoints.h"
+#include "fem/CableGeometry.h"
+
+#include <limits>
+#include <memory>
+
+namespace soro {
+
+// What an actuator is asked to do at a sample.
+struct ActuatorCommand {
+    enum class Kind { Displacement, Force, HoldForce };
+    Kind kind = Kind::HoldForce;
+    double value = 0;  // mm (Displacement) or mN (Force)
+};
+
+class CableBase : public Component {
+public:
+    static constexpr double kNoLimit = std::numeric_limits<double>::infinity();
+
+    Attr<std::vector<int>> indices{this, "indices", {}, "", "Cable points, from the pulled end to the anchored end (default: all, in order)"};
+    Attr<Vec3> pullPoint{this, "pullPoint", Vec3::Zero(), "mm", "Fixed World point the cable is pulled from (required unless hasPullPoint=\"false\")"};
+    Attr<bool> hasPullPoint{this, "hasPullPoint", true, "", "false: the first point is the pulled end"};
+    Attr<double> minForce{this, "minForce", 0.0, "mN", "Smallest tension (0: the cable cannot push; e.g. -1e9 for a two-sided SOFA cable)"};
+    Attr<double> maxForce{this, "maxForce", kNoLimit, "mN", "Largest tension (default: no limit)"};
+    Attr<double> maxPositiveDisp{this, "maxPositiveDisp", kNoLimit, "mm", "Largest shortening delta_a (default: no limit)", Check().nonNegative()};
+    Attr<double> maxNegativeDisp{this, "maxNegativeDisp", kNoLimit, "mm", "Largest lengthening -delta_a (default: no limit)", Check().nonNegative()};
+    Attr<double> maxDispVariation{this, "maxDispVariation", kNoLimit, "mm", "Largest change of delta_a per sample (default: no limit)",
+                                  Check().nonNegative()};
+
+    void init(Scene& scene) override;
+    const ConstraintPoints& getPoints() const { return points_; }
+    double getRestLength() const { return restLength_; }  // L0, mm
+    // L(x), delta_a(x) = L0 - L(x) for body positions x (3n).
+    double calcLength(const Eigen::VectorXd& x) const;
+    // row (1 x 3n) += H = -dL/dx at x.
+    void addRow(const Eigen::VectorXd& x, Eigen::Ref<Eigen::MatrixXd> row) const;
+    // The command at the start of a run.
+    virtual ActuatorCommand getInitialCommand() const = 0;
+
+private:
+    void cablePoints(const Eigen::VectorXd& x, std::vector<Vec3>& out) const;
+
+    ConstraintPoints points_;
+    std::vector<int> selected_;
+    std::unique_ptr<fem::CableGeometry> geometry_;
+    double restLength_ = 0;
+};
+
+}  // namespace soro

@@ -1,0 +1,66 @@
+#pragma once
+// The constraint pipeline of its node's soft body (SOFA's constraint solver + constraint
+// correction, in soro one component), at every sample k >= 1, in the order of design.md:
+//   1. free motion under f_ext + H_a(x_k)^T lambda_k (the current tensions held), by the node's
+//      StaticSolver or EulerImplicitSolver -> x_free;
+//   2. rows H_a (cables: H = -dL/dx) and H_e (effectors), mapped to the body's DOFs;
+//   3. Y = A^-1 H_a^T (one multi-column solve with the operator factored at x_free),
+//      W_aa = H_a Y, W_ea = H_e Y, delta_free at x_free;
+//   4. lambda from each actuator's command (displacement target, force, or held force) and its
+//      bounds: an exact box-constrained QP (fem/BoxQP.h) whose KKT conditions are the cable
+//      conditions (target met, or tension at a bound with the cable slack / overloaded);
+//   5. correction x = x_free + Y (lambda - lambda_k) (Eq. 9); for dynamics v += dx / h.
+// lambda is kept in the Simbody State (so a copied State restores it). With a constant target the
+// samples converge to the exact nonlinear equilibrium (dlambda -> 0). Results: ConstraintSpace.
+// Actuators and effectors are found in this node and the nodes below it.
+#include "constraint/ConstraintSpace.h"
+#include "core/Component.h"
+#include "core/Sample.h"
+#include "solver/SoftBodyStepper.h"
+
+namespace soro {
+
+template <class T>
+class DiscreteState;
+class MechanicalObject;
+class SoftBodySolver;
+
+// The part of the constraint state that lives in the Simbody State.
+struct ConstraintState {
+    Eigen::VectorXd lambda;   // mN
+    Eigen::VectorXd deltaA;   // mm, at the last sample (for maxDispVariation)
+};
+std::ostream& operator<<(std::ostream& out, const ConstraintState& s);
+
+class ConstraintSolver : public Component, public SoftBodyDriver {
+public:
+    Attr<int> maxIterations{this, "maxIterations", 1000, "", "Iteration cap of the actuation QP (exact active-set; it stops far earlier)",
+                            Check().atLeast(1)};
+
+    void init(Scene& scene) override;
+    void addToSystem(SystemBuilder& builder) override;
+    std::unique_ptr<SampleTask> makeSampleTask(const RunContext& context) const override;
+
+    const std::vector<const CableBase*>& getActuators() const { return actuators_; }
+    const std::vector<const PositionEffector*>& getEffectors() const { return effectors_; }
+    const SoftBodySolver& getSolver() const { return *solver_; }
+    const ConstraintState& getState(const SimTK::State& state) const;
+    ConstraintState& updState(SimTK::State& state) const;
+
+private:
+    const SoftBodySolver* solver_ = nullptr;
+    std::vector<const CableBase*> actuators_;
+    std::vector<const PositionEffector*> effectors_;
+    std::vector<const MechanicalObject*> mappedPoints_;  // point sets to keep up to date in the State
+    const DiscreteState<ConstraintState>* variable_ = nullptr;
+};
+
+// The per-run side: computes and holds the ConstraintSpace; controllers set commands on it.
+class ConstraintSolverTask : public SampleTask {
+public:
+    virtual const ConstraintSpace& getConstraintSpace() const = 0;
+    // The command of actuator i for the next samples (until changed).
+    virtual void setCommand(int actuator, const ActuatorCommand& command) = 0;
+};
+
+}  // namespace soro

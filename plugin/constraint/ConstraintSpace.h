@@ -1,0 +1,39 @@
+#pragma once
+// The constraint-space view of a soft body, as the ConstraintSolver computed it at the last sample
+// k (Eq. 4-8 of the seed paper), for controllers and outputs. m actuators (cables, in scene
+// order), e effector rows (3 per effector point, or one per used direction, in scene order).
+//
+//   W_aa = H_a A^-1 H_a^T   (m x m, mm/mN)   A = K (StaticSolver) or M/h^2 + D/h + K (EulerImplicitSolver)
+//   W_ea = H_e A^-1 H_a^T   (e x m, mm/mN)   both at the free configuration x_free of sample k
+//   delta_a = delta_a_free + W_aa (lambda - lambda_prev)   (Eq. 5/8; shortening, mm)
+//   delta_e = delta_e_free + W_ea (lambda - lambda_prev)   (Eq. 4/7; positions, mm)
+//   lambda: cable tensions (mN, forces, never impulses)
+// deltaA and deltaE hold the values measured on the corrected configuration x_{k+1}; the
+// predicted ones are deltaAFree + W_aa dlambda (they differ by the nonlinearity over one sample).
+//
+// A controller (phase Control, after the solver) reads this and calls
+// ConstraintSolverTask::setCommand() for the next sample (see docs/control.md when it exists).
+#include "constraint/CableBase.h"
+
+#include <Eigen/Core>
+
+namespace soro {
+
+class PositionEffector;
+
+struct ConstraintSpace {
+    long sample = -1;
+    double time = 0;
+    std::vector<const CableBase*> actuators;
+    std::vector<const PositionEffector*> effectors;
+    Eigen::MatrixXd Waa, Wea;
+    Eigen::VectorXd deltaAFree, deltaEFree;
+    Eigen::VectorXd deltaA, deltaE, lambda;
+    Eigen::VectorXd cableLength;       // mm, measured
+    Eigen::VectorXd effectorGoal;      // the goal values of the effector rows (mm)
+    std::vector<bool> saturated;       // an actuator held at a force or displacement limit
+    int solverIterations = 0;          // of the actuation QP
+    double solverResidual = 0;         // its KKT residual (mm)
+};
+
+}  // namespace soro

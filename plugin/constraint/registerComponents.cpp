@@ -1,0 +1,19 @@
+#include "constraint/registerComponents.h"
+
+#include "constraint/BarycentricMapping.h"
+#include "constraint/CableConstraint.h"
+#include "constraint/ConstraintSolver.h"
+#include "constraint/PositionEffector.h"
+
+namespace soro {
+
+void registerConstraintComponents(Registry& r) {
+    r.setModule("constraint");
+    r.add<BarycentricMapping>("BarycentricMapping", "Embeds the points of its node in the tetrahedra of the parent soft body");
+    r.add<CableConstraint>("CableConstraint", "A cable shortened by a displacement or pulled by a force (direct actuation)");
+    r.add<CableActuator>("CableActuator", "A cable driven by a controller, with the same limits");
+    r.add<PositionEffector>("PositionEffector", "Observed points with goals (delta_e, Eq. 4)");
+    r.add<ConstraintSolver>("ConstraintSolver", "Free motion, W_aa and W_ea, the actuation solve and the correction at every sample");
+}
+
+}  // namespace soro

@@ -1,0 +1,1 @@
+soro_add_test(constraint_tests test_constraint.cpp)

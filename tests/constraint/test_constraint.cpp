@@ -1,0 +1,195 @@
+// The constraint pipeline on a cantilever with a cable: W_aa and W_ea against finite differences,
+// displacement targets, slack cables, force limits, Eq. 7-8.
+#include "../core/SceneTestUtil.h"
+#include "../softbody/SoftTestUtil.h"
+
+#include "constraint/ConstraintSolver.h"
+#include "softbody/MechanicalObject.h"
+#include "solver/Simulation.h"
+
+#include <Eigen/Eigenvalues>
+
+using namespace soro;
+using namespace soro::test;
+
+namespace {
+
+// A 100 x 10 x 10 mm cantilever clamped at x = 0 with two cables along its top and one side,
+// each from a pull point behind the clamp through a via point to an anchor at the tip, and an
+// effector at the tip centre.
+std::string cableBeam(const std::string& method, const std::string& north, const std::string& east,
+                      const std::string& solver = "<StaticSolver/>") {
+    static const std::filesystem::path mesh = [] {
+        auto dir = freshDirectory("cable-beam-mesh");
+        writeBoxVtk((dir / "beam.vtk").string(), fem::Vec3(100, 10, 10), 10, 2, 2);
+        return dir / "beam.vtk";
+    }();
+    return R"(<Node name="root" gravity="0 0 0" dt="0.01">
+    <Node name="Beam">
+        <MeshLoader name="loader" filename=")" + mesh.string() + R"("/>
+        <MeshTopology name="topology" src="@loader"/>
+        <MechanicalObject name="dofs" src="@loader"/>
+        <TetrahedronFEMForceField method=")" + method + R"(" youngModulus="150" poissonRatio="0.45"/>
+        <UniformMass totalMass="0.01"/>
+        <BoxROI name="clamp" box="-1 -1 -1 0.001 11 11"/>
+        <FixedConstraint indices="@clamp.indices"/>
+        )" + solver + R"(
+        <ConstraintSolver name="constraints"/>
+        <Node name="North">
+            <MechanicalObject name="points" position="50 5 9  99 5 9"/>
+            <CableConstraint name="north" pullPoint="-10 5 9" )" + north + R"(/>
+            <BarycentricMapping/>
+        </Node>
+        <Node name="East">
+            <MechanicalObject name="points" position="50 9 5  99 9 5"/>
+            <CableConstraint name="east" pullPoint="-10 9 5" )" + east + R"(/>
+            <BarycentricMapping/>
+        </Node>
+        <Node name="Tip">
+            <MechanicalObject name="points" position="100 5 5"/>
+            <PositionEffector name="tip" effectorGoal="100 5 20"/>
+            <BarycentricMapping/>
+        </Node>
+    </Node>
+</Node>)";
+}
+
+struct Result {
+    ConstraintSpace space;
+    Eigen::VectorXd x;
+};
+
+Result run(const std::string& xml, long samples) {
+    auto scene = Scene::loadText(xml, "cables.xml");
+    Simulation simulation(*scene);
+    RunOptions options;
+    options.samples = samples;
+    options.outputDirectory = freshDirectory("cables-run").string();
+    simulation.run(options);
+    auto* solver = scene->findComponent("Beam/constraints");
+    auto* task = dynamic_cast<ConstraintSolverTask*>(simulation.findTask(*solver));
+    auto* body = dynamic_cast<MechanicalObject*>(scene->findComponent("Beam/dofs"));
+    return {task->getConstraintSpace(), body->getState(simulation.getState()).x};
+}
+
+// A two-sided cable (SOFA-like) pulled with a given tension.
+std::string force(double f) { return "valueType=\"force\" minForce=\"-1e9\" value=\"" + formatValue(f) + "\""; }
+
+}  // namespace
+
+TEST(Constraint, ComplianceMatchesFiniteDifferencesLinear) {
+    // Reference: central differences of the measured delta_a and delta_e (solved, not predicted)
+    // with respect to each tension, around the rest state (two-sided cables so that -eps is
+    // allowed). W is evaluated at the rest configuration there.
+    const double f0 = 0, eps = 1e-3;
+    Result base = run(cableBeam("small", force(f0), force(f0)), 1);
+    const Eigen::MatrixXd& Waa = base.space.Waa;
+    const Eigen::MatrixXd& Wea = base.space.Wea;
+    ASSERT_EQ(Waa.rows(), 2);
+    ASSERT_EQ(Wea.rows(), 3);
+    for (int j = 0; j < 2; ++j) {
+        auto plus = run(cableBeam("small", force(f0 + (j == 0) * eps), force(f0 + (j == 1) * eps)), 1).space;
+        auto minus = run(cableBeam("small", force(f0 - (j == 0) * eps), force(f0 - (j == 1) * eps)), 1).space;
+        Eigen::VectorXd dA = (plus.deltaA - minus.deltaA) / (2 * eps), dE = (plus.deltaE - minus.deltaE) / (2 * eps);
+        EXPECT_LT((dA - Waa.col(j)).norm(), 1e-6 * Waa.col(j).norm()) << "column " << j << "\nFD " << dA.transpose()
+                                                                        << "\nW  " << Waa.col(j).transpose();
+        EXPECT_LT((dE - Wea.col(j)).norm(), 1e-6 * Wea.col(j).norm()) << "column " << j;
+    }
+    // W_aa symmetric positive definite.
+    EXPECT_LT((Waa - Waa.transpose()).norm(), 1e-10 * Waa.norm());
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(Waa);
+    EXPECT_GT(eigen.eigenvalues().minCoeff(), 0);
+}
+
+TEST(Constraint, ComplianceMatchesFiniteDifferencesCorotational) {
+    const double f0 = 0, eps = 1e-3;
+    Result base = run(cableBeam("large", force(f0), force(f0)), 1);
+    for (int j = 0; j < 2; ++j) {
+        auto plus = run(cableBeam("large", force(f0 + (j == 0) * eps), force(f0 + (j == 1) * eps)), 1).space;
+        auto minus = run(cableBeam("large", force(f0 - (j == 0) * eps), force(f0 - (j == 1) * eps)), 1).space;
+        Eigen::VectorXd dA = (plus.deltaA - minus.deltaA) / (2 * eps), dE = (plus.deltaE - minus.deltaE) / (2 * eps);
+        EXPECT_LT((dA - base.space.Waa.col(j)).norm(), 1e-4 * base.space.Waa.col(j).norm()) << "column " << j;
+        EXPECT_LT((dE - base.space.Wea.col(j)).norm(), 1e-4 * base.space.Wea.col(j).norm()) << "column " << j;
+    }
+}
+
+TEST(Constraint, DisplacementTargetIsReached) {
+    // Each sample solves the linearized problem at the free configuration; with a constant
+    // target the samples converge to the exact (nonlinear) equilibrium: delta_a = target.
+    Result linear = run(cableBeam("small", "value=\"0.2\"", "value=\"0\" minForce=\"-1e9\""), 6);
+    EXPECT_NEAR(linear.space.deltaA[0], 0.2, 1e-6);
+    EXPECT_NEAR(linear.space.deltaA[1], 0.0, 1e-6);
+    EXPECT_GT(linear.space.lambda[0], 0);
+    Result corotational = run(cableBeam("large", "value=\"1\"", "value=\"0\" minForce=\"-1e9\""), 8);
+    EXPECT_NEAR(corotational.space.deltaA[0], 1.0, 1e-6);
+    EXPECT_NEAR(corotational.space.deltaA[1], 0.0, 1e-6);
+    // Pulling the top cable bends the tip up (the effector starts at z = 5).
+    EXPECT_GT(corotational.space.deltaE[2], 5.0 + 1.0);
+}
+
+TEST(Constraint, PushingCommandLeavesTheCableSlack) {
+    Result r = run(cableBeam("small", "value=\"-1\"", "value=\"0\""), 1);
+    EXPECT_EQ(r.space.lambda[0], 0.0);
+    EXPECT_GT(r.space.deltaA[0], -1.0);  // the cable is shorter than commanded: slack
+    EXPECT_TRUE(r.space.saturated[0]);
+}
+
+TEST(Constraint, ForceLimitHolds) {
+    Result r = run(cableBeam("small", "value=\"5\" maxForce=\"3\"", "value=\"0\""), 1);
+    EXPECT_DOUBLE_EQ(r.space.lambda[0], 3.0);
+    EXPECT_LT(r.space.deltaA[0], 5.0);
+    EXPECT_TRUE(r.space.saturated[0]);
+}
+
+TEST(Constraint, DisplacementLimitsHold) {
+    Result r = run(cableBeam("large", "value=\"1\" maxPositiveDisp=\"0.3\"", "value=\"0\""), 6);
+    EXPECT_NEAR(r.space.deltaA[0], 0.3, 1e-6);
+    EXPECT_TRUE(r.space.saturated[0]);
+    // 0.1 mm per sample: after 3 samples at most 0.3 mm, whatever the target.
+    Result v = run(cableBeam("large", "value=\"1\" maxDispVariation=\"0.1\"", "value=\"0\""), 3);
+    EXPECT_LE(v.space.deltaA[0], 0.3 + 1e-6);
+    EXPECT_GT(v.space.deltaA[0], 0.25);
+    EXPECT_TRUE(v.space.saturated[0]);
+}
+
+TEST(Constraint, DynamicSolverUsesTheSameFlow) {
+    // With EulerImplicitSolver the W are H A^-1 H^T; lambda stays a force and the target is met.
+    Result r = run(cableBeam("large", "value=\"0.5\"", "value=\"0\" minForce=\"-1e9\"", "<EulerImplicitSolver rayleighStiffness=\"0.1\"/>"), 20);
+    EXPECT_NEAR(r.space.deltaA[0], 0.5, 1e-6);
+    EXPECT_GT(r.space.lambda[0], 0);
+}
+
+TEST(Constraint, Eq7And8PredictOneSample) {
+    // Within one run: converge at 10 mN, then change the tension by dlambda for one sample and
+    // compare the measured change of delta_e and delta_a over that sample with W_ea dlambda and
+    // W_aa dlambda (W of the sample before). delta_e is linear in x, so Eq. 7 holds to round-off
+    // over one sample; delta_a (the cable length) is not, and its error must vanish to first
+    // order: halving dlambda halves it. (The converged equilibrium after the change differs
+    // further by the cable's geometric stiffness, which W leaves out, as SoftRobots does.)
+    std::vector<double> errorsE, errorsA;
+    for (double step : {2.0, 1.0, 0.5, 0.25}) {
+        auto scene = Scene::loadText(cableBeam("large", force(10), force(10)), "eq7.xml");
+        Simulation simulation(*scene);
+        auto* solver = scene->findComponent("Beam/constraints");
+        ConstraintSpace before, after;
+        RunOptions options;
+        options.samples = 12;
+        options.outputDirectory = freshDirectory("eq7").string();
+        options.progress = [&](const SampleInfo& s, long) {
+            auto* task = dynamic_cast<ConstraintSolverTask*>(simulation.findTask(*solver));
+            if (s.index == 10) {
+                before = task->getConstraintSpace();
+                task->setCommand(0, {ActuatorCommand::Kind::Force, 10 + step});
+            }
+            if (s.index == 11) after = task->getConstraintSpace();
+        };
+        simulation.run(options);
+        Eigen::VectorXd dE = after.deltaE - before.deltaE, dA = after.deltaA - before.deltaA;
+        errorsE.push_back((dE - before.Wea.col(0) * step).norm() / dE.norm());
+        errorsA.push_back((dA - before.Waa.col(0) * step).norm() / dA.norm());
+        std::printf("Eq. 7/8: dlambda %.2f mN: relative error of W_ea dlambda %.3e, of W_aa dlambda %.3e\n", step,
+                    errorsE.back(), errorsA.back());
+    }
+    for (size_t i = 0; i < errorsE.size(); ++i) EXPECT_LT(errorsE[i], 1e-9);
+    for (size_t i = 1; i < errorsA.size(); ++i) EXPECT_NEAR(errorsA[i] / errorsA[i - 1], 0.5, 0.05);
+}
