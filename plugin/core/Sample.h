@@ -3,6 +3,7 @@
 // SampleTask; tasks hold what changes during a run and is not in the Simbody State (solver
 // workspaces, open output files). At every sample time t_k = k * dt the tasks are called in
 // phase order: soft-body solvers, then controllers, then outputs.
+#include <functional>
 #include <string>
 
 namespace SimTK {
@@ -11,12 +12,18 @@ class State;
 
 namespace soro {
 
+class Component;
+class SampleTask;
 class Scene;
 class SystemBuilder;
 
 struct RunContext {
     const Scene& scene;
     std::string outputDirectory;  // relative output file names are relative to this
+    // The task another component made for this run (nullptr if none). Valid during atSample and
+    // finish (tasks are all created before the first sample), e.g. for a controller to reach the
+    // ConstraintSolver's task.
+    std::function<SampleTask*(const Component&)> findTask;
 };
 
 struct SampleInfo {

@@ -77,11 +77,12 @@ RunSummary Simulation::run(const RunOptions& options) {
 
     // Fresh per-run tasks, in phase order (solvers, controllers, outputs).
     std::filesystem::create_directories(options.outputDirectory);
-    RunContext context{scene_, options.outputDirectory};
     tasks_.clear();
     taskOwners_.clear();
+    context_ = std::make_unique<RunContext>(RunContext{scene_, options.outputDirectory,
+                                                       [this](const Component& c) { return findTask(c); }});
     for (Component* c : scene_.getComponents())
-        if (auto task = c->makeSampleTask(context)) {
+        if (auto task = c->makeSampleTask(*context_)) {
             taskOwners_.emplace_back(c, task.get());
             tasks_.push_back(std::move(task));
         }

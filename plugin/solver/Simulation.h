@@ -67,6 +67,7 @@ private:
     long lastSample_ = -1;
     const RunOptions* options_ = nullptr;
     long finalSample_ = 0;
+    std::unique_ptr<RunContext> context_;  // of the current run
 };
 
 }  // namespace soro
