@@ -1,7 +1,8 @@
 // Benchmarks of the sparse assembly and the CHOLMOD solver on the static linear step
 //   K dx = f_ext  (K the linear-elastic stiffness at rest, E = 150 kPa, nu = 0.45, clamped DOFs
 //   projected out), on box meshes of about 1k, 5k and 20k nodes clamped at x = 0 and on the
-// SoftRobots Diamond mesh when a mesh reader and the file are available. See docs/solvers.md.
+// SoftRobots Diamond mesh when the file is available. See docs/solvers.md. The force-field
+// benchmarks (corotational, NeoHookean) are in bench_force_fields.cpp, see docs/fem.md.
 //
 // Measured: assembly (values only, into the fixed pattern), numeric refactorization, one solve,
 // a 4-column solve, and the whole step (assemble + factor + solve) with its breakdown and the
@@ -19,14 +20,8 @@
 #include <memory>
 #include <string>
 
-#if SORO_BENCH_LINEAR_FEM
+#include "BenchMeshes.h"
 #include "fem/LinearTetrahedronFEM.h"
-#else
-#include <Eigen/LU>
-#endif
-#if SORO_BENCH_MESH_READER
-#include "mesh/MeshReader.h"
-#endif
 
 namespace soro::fem {
 namespace {
@@ -39,51 +34,12 @@ double msSince(Clock::time_point t0) { return std::chrono::duration<double, std:
 
 using StiffnessFunction = std::function<void(const Eigen::VectorXd& x, ElementMatrixSink& K)>;
 
-#if SORO_BENCH_LINEAR_FEM
 // The project's small-strain force field.
 StiffnessFunction makeStiffness(const TetMesh& mesh) {
     auto ff = std::make_shared<LinearTetrahedronFEM>(mesh.points, mesh.tetrahedra, kYoungModulus, kPoissonRatio);
     return [ff](const Eigen::VectorXd& x, ElementMatrixSink& K) { ff->addStiffness(x, K); };
 }
 const char* kStiffnessSource = "LinearTetrahedronFEM";
-#else
-// Stand-in while no force field is built into soro_fem: isotropic linear elasticity from the
-// shape-function gradients g_a (1/mm) and the rest volume V0 of each tetrahedron,
-//   K_ab = V0 (lambda g_a g_b^T + mu g_b g_a^T + mu (g_a . g_b) I).
-StiffnessFunction makeStiffness(const TetMesh& mesh) {
-    const double mu = kYoungModulus / (2 * (1 + kPoissonRatio));
-    const double lambda = kYoungModulus * kPoissonRatio / ((1 + kPoissonRatio) * (1 - 2 * kPoissonRatio));
-    struct Rest {
-        Eigen::Matrix<double, 3, 4> G;
-        double volume;
-    };
-    auto rest = std::make_shared<std::vector<Rest>>();
-    for (const Tet& t : mesh.tetrahedra) {
-        Mat3 Dm;
-        for (int k = 0; k < 3; ++k) Dm.col(k) = mesh.points[t[k + 1]] - mesh.points[t[0]];
-        const Mat3 DmInv = Dm.inverse();
-        Rest r;
-        r.G.rightCols<3>() = DmInv.transpose();
-        r.G.col(0) = -r.G.rightCols<3>().rowwise().sum();
-        r.volume = Dm.determinant() / 6.0;
-        rest->push_back(r);
-    }
-    auto tets = std::make_shared<std::vector<Tet>>(mesh.tetrahedra);
-    return [rest, tets, mu, lambda](const Eigen::VectorXd&, ElementMatrixSink& K) {
-        Mat12 Ke;
-        for (std::size_t e = 0; e < tets->size(); ++e) {
-            const Rest& r = (*rest)[e];
-            for (int a = 0; a < 4; ++a)
-                for (int b = 0; b < 4; ++b)
-                    Ke.block<3, 3>(3 * a, 3 * b) =
-                        r.volume * (lambda * r.G.col(a) * r.G.col(b).transpose() + mu * r.G.col(b) * r.G.col(a).transpose() +
-                                    mu * r.G.col(a).dot(r.G.col(b)) * Mat3::Identity());
-            K.addElementMatrix((*tets)[e], Ke);
-        }
-    };
-}
-const char* kStiffnessSource = "stand-in linear tet stiffness (bench)";
-#endif
 
 // One benchmark problem: mesh, fixed DOFs, assembler (pattern built once), analyzed solver and
 // right-hand sides (a uniform load in -z, and loads along x, y, z and their sum).
@@ -141,20 +97,10 @@ private:
     std::unique_ptr<Problem> problem_;
 };
 
-std::vector<int> dofsOf(const std::vector<int>& nodes) {
-    std::vector<int> dofs;
-    for (int i : nodes)
-        for (int c = 0; c < 3; ++c) dofs.push_back(3 * i + c);
-    return dofs;
-}
-
 std::unique_ptr<Problem> makeBoxProblem(int cells) {
     const auto t0 = Clock::now();
-    const TetMesh mesh = makeBoxMesh(Vec3(100, 100, 100), cells, cells, cells);
-    std::vector<int> clamped;
-    for (int i = 0; i < static_cast<int>(mesh.points.size()); ++i)
-        if (mesh.points[i].x() == 0.0) clamped.push_back(i);
-    return std::make_unique<Problem>(mesh, dofsOf(clamped), 0.0, t0);
+    const bench::BenchMesh b = bench::makeBoxBenchMesh(cells);
+    return std::make_unique<Problem>(b.mesh, b.fixedDofs, 0.0, t0);
 }
 
 void setCommonCounters(benchmark::State& state, Problem& p) {
@@ -252,31 +198,23 @@ void registerProblem(const std::string& name, std::shared_ptr<LazyProblem> lazy)
 // The Diamond mesh, fixed as in the SoftRobots scene: nodes inside (-15,-15,-40)-(15,15,10) after
 // the scene transform (x, y, z) -> (x, -z, y + 35). Not registered when it cannot be read.
 void registerDiamond() {
-#if SORO_BENCH_MESH_READER
-    const std::string path = SORO_SHARED_DIR "/data/softrobots-diamond/diamond.vtk";
     try {
         const auto t0 = Clock::now();
-        const mesh::VolumeMesh read = mesh::readMesh(path);
-        TetMesh m{read.points, read.tetrahedra};
-        std::vector<int> fixed;
-        for (int i = 0; i < static_cast<int>(m.points.size()); ++i) {
-            const Vec3& p = m.points[i];
-            const Vec3 q(p.x(), -p.z(), p.y() + 35.0);
-            if (q.x() > -15 && q.x() < 15 && q.y() > -15 && q.y() < 15 && q.z() > -40 && q.z() < 10) fixed.push_back(i);
-        }
+        const bench::BenchMesh b = bench::readDiamondBenchMesh();
         const double readMs = msSince(t0);
-        registerProblem("diamond", std::make_shared<LazyProblem>([m, fixed, readMs] {
-            return std::make_unique<Problem>(m, dofsOf(fixed), readMs, Clock::now());
+        registerProblem("diamond", std::make_shared<LazyProblem>([b, readMs] {
+            return std::make_unique<Problem>(b.mesh, b.fixedDofs, readMs, Clock::now());
         }));
     } catch (const std::exception& e) {
         std::fprintf(stderr, "fem_bench: Diamond mesh skipped: %s\n", e.what());
     }
-#else
-    std::fprintf(stderr, "fem_bench: Diamond mesh skipped: no mesh reader in this build\n");
-#endif
 }
 
 }  // namespace
+
+namespace bench {
+void registerForceFieldBenchmarks();  // bench_force_fields.cpp
+}
 }  // namespace soro::fem
 
 int main(int argc, char** argv) {
@@ -286,6 +224,7 @@ int main(int argc, char** argv) {
     for (const auto& [name, cells] : {std::pair<const char*, int>{"box1k", 9}, {"box5k", 16}, {"box20k", 26}})
         registerProblem(name, std::make_shared<LazyProblem>([cells = cells] { return makeBoxProblem(cells); }));
     registerDiamond();
+    bench::registerForceFieldBenchmarks();
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
     benchmark::RunSpecifiedBenchmarks();

@@ -3,12 +3,21 @@
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <unsupported/Eigen/AutoDiff>
 
 namespace soro::fem {
 
 namespace {
+
+// Full unrolling of the fixed-size loops below (their branches on the indices then vanish).
+#if defined(__GNUC__) && !defined(__clang__)
+#define SORO_PRAGMA(x) _Pragma(#x)
+#define SORO_UNROLL SORO_PRAGMA(GCC unroll 9)
+#else
+#define SORO_UNROLL
+#endif
 
 // Polar decomposition F = R S (det R = +1) with G^-1 = (tr(S) I - S)^-1 for the rotation derivative.
 struct Polar {
@@ -40,31 +49,73 @@ Polar calcPolarBySvd(const Mat3& F) {
     return p;
 }
 
-// Fast path for det F > 0: scaled Newton iteration X <- (g X + X^-T / g) / 2, g = (|X^-1| / |X|)^1/2
-// (Higham), quadratically convergent to the rotation of F = R S; S = sym(R^T F). Falls back to the
-// SVD for det F <= 0, ill-conditioned F or no convergence.
-Polar calcPolar(const Mat3& F) {
-    const double detF = F.determinant();
+// Cofactor matrix of X: its columns are the cross products of the other columns, X^-T = cof(X) / det X.
+inline Mat3 cofactor(const Mat3& X) {
+    Mat3 C;
+    C.col(0) = X.col(1).cross(X.col(2));
+    C.col(1) = X.col(2).cross(X.col(0));
+    C.col(2) = X.col(0).cross(X.col(1));
+    return C;
+}
+
+// Fast path for det F > 0: Newton iteration X <- (g X + X^-T / g) / 2 (X^-T from the cofactors),
+// quadratically convergent to the rotation of F = R S, with the determinant scaling
+// g = |det X|^-1/3 while det X is far from 1 (large compression or stretch). S = sym(R^T F).
+// Falls back to the SVD for det F <= 0, ill-conditioned F or no convergence. Ginv is only set by
+// the SVD path (the stiffness of a regular F inverts tr(V) I - V itself, V = F R^T).
+Polar calcPolar(const Mat3& F, bool& bySvd) {
+    bySvd = false;
     const double scale = F.squaredNorm();
-    if (!(detF > 1e-6 * scale * std::sqrt(scale))) return calcPolarBySvd(F);
+    Mat3 C = cofactor(F);
+    double det = F.col(0).dot(C.col(0));
+    if (!(det > 1e-6 * scale * std::sqrt(scale))) {
+        bySvd = true;
+        return calcPolarBySvd(F);
+    }
     Mat3 X = F;
     bool converged = false;
-    for (int it = 0; it < 30 && !converged; ++it) {
-        const Mat3 Xinv = X.inverse();
-        const double g = it < 6 ? std::sqrt(std::sqrt(Xinv.squaredNorm() / X.squaredNorm())) : 1.0;
-        const Mat3 next = 0.5 * (g * X + Xinv.transpose() / g);
-        // |X_k+1 - X_k| ~ error of X_k and error(X_k+1) ~ error(X_k)^2 / 2: stop at |step| < 1e-8
-        converged = (next - X).squaredNorm() < 1e-16;
+    for (int it = 0; it < 30; ++it) {
+        const bool scaled = std::abs(det - 1) > 0.05;
+        const double g = scaled ? 1 / std::cbrt(det) : 1.0;
+        const Mat3 next = (0.5 * g) * X + (0.5 / (g * det)) * C;
+        // Unscaled, |X_k+1 - X_k| ~ error of X_k and error(X_k+1) ~ error(X_k)^2 / 2: stop at
+        // |step| < 1e-7 (error of X_k+1 ~ 5e-15)
+        const double step = (next - X).squaredNorm();
         X = next;
+        if (!scaled && step < 1e-14) {
+            converged = true;
+            break;
+        }
+        C = cofactor(X);
+        det = X.col(0).dot(C.col(0));
     }
-    if (!converged) return calcPolarBySvd(F);
+    if (!converged) {
+        bySvd = true;
+        return calcPolarBySvd(F);
+    }
     Polar p;
     p.R = X;
+    p.Ginv.setZero();  // not needed on this path (see above)
     const Mat3 S = X.transpose() * F;
     p.S = 0.5 * (S + S.transpose());
-    // tr(S) I - S is positive definite here (all singular values > 0)
-    p.Ginv = (p.S.trace() * Mat3::Identity() - p.S).inverse();
     return p;
+}
+
+Polar calcPolar(const Mat3& F) {
+    bool bySvd;
+    return calcPolar(F, bySvd);
+}
+
+// Inverse of an upper-triangular 3x3 matrix.
+Mat3 inverseUpperTriangular(const Mat3& U) {
+    Mat3 I = Mat3::Zero();
+    I(0, 0) = 1 / U(0, 0);
+    I(1, 1) = 1 / U(1, 1);
+    I(2, 2) = 1 / U(2, 2);
+    I(0, 1) = -U(0, 1) * I(0, 0) * I(1, 1);
+    I(1, 2) = -U(1, 2) * I(1, 1) * I(2, 2);
+    I(0, 2) = -(U(0, 1) * I(1, 2) + U(0, 2) * I(2, 2)) * I(0, 0);
+    return I;
 }
 
 // Cross-product matrix [w]x.
@@ -119,6 +170,238 @@ Eigen::Matrix<T, 3, 3> largeFirstPiola(const Eigen::Matrix<T, 3, 3>& F, const Ma
     U2invT(1, 1) = T(1) / be2;
     const Eigen::Matrix<double, 2, 3> D2T = Dm.leftCols<2>().transpose();
     return R * sigma + Q * Z * U2invT * D2T.cast<T>();
+}
+
+
+// Polar stiffness in closed form. With h_a = R g_a, M = R G^-1 R^T (G = tr(S) I - S) and
+// beta = 2 mu - lambda tr(S - I), the exact Hessian of V0 psi_Hooke(S - I) is
+//   K_ab = V0 (lambda h_a h_b^T + mu h_b h_a^T + mu (h_a.h_b) I + [h_a]x N [h_b]x),
+//   N = R (beta G^-1 - mu G G^-1) R^T   (= beta M - mu I when G is invertible),
+// which is the contraction of dP/dF = R (Omega sigma + C(dS)) (the tangent of calcTangent) with
+// the gradients, simplified with sigma = 2 mu (S - I) + lambda tr(S - I) I and
+// S [g]x + [g]x S = [G g]x (see docs/fem.md). Only blocks a <= b are computed; K_ba = K_ab^T.
+// Writes the 12x12 block from the blocks K[a][b] (nodes 1..3, all nine filled, symmetric as a
+// whole), node 0 from sum_a K_ab = 0. Ke(r, c) = ke[r + 12 c].
+void writeElementBlocks(const double (&K)[3][3][3][3], Mat12& Ke) {
+    double* ke = Ke.data();
+    double K00[3][3] = {};
+    SORO_UNROLL
+    for (int b = 0; b < 3; ++b)
+        SORO_UNROLL
+        for (int k = 0; k < 3; ++k)
+            SORO_UNROLL
+            for (int i = 0; i < 3; ++i) {
+                const double v = -(K[0][b][i][k] + K[1][b][i][k] + K[2][b][i][k]);  // K_0b(i, k)
+                ke[i + 12 * (3 * b + 3 + k)] = v;
+                ke[3 * b + 3 + k + 12 * i] = v;
+                K00[i][k] -= v;
+                SORO_UNROLL
+                for (int c = 0; c < 3; ++c) ke[3 * c + 3 + i + 12 * (3 * b + 3 + k)] = K[c][b][i][k];
+            }
+    SORO_UNROLL
+    for (int k = 0; k < 3; ++k)
+        SORO_UNROLL
+        for (int i = 0; i < 3; ++i) ke[i + 12 * k] = K00[i][k];
+}
+
+template <bool kGeneral>
+void polarStiffness(const TetRest& r, const Lame& m, const Mat3& R, const Mat3& Nm, Mat12& Ke) {
+    // Plain arrays (fixed trip counts, unrolled by the compiler). Nodes 1..3: h_a = R g_a (the
+    // columns of R Dm^-T); node 0 from sum_a K_ab = 0.
+    const Mat3 hm = R * r.DmInv.transpose();
+    double h[3][3], hv[3][3], N[3][3];
+    SORO_UNROLL
+    for (int a = 0; a < 3; ++a)
+        SORO_UNROLL
+        for (int i = 0; i < 3; ++i) {
+            h[a][i] = hm(i, a);
+            hv[a][i] = r.volume * hm(i, a);
+            N[a][i] = Nm(a, i);
+        }
+    // Y_a = [V0 h_a]x N; then ([h_a]x N [h_b]x)(i, :) = Y_a(i, :) x h_b
+    double Y[3][3][3];
+    SORO_UNROLL
+    for (int a = 0; a < 3; ++a)
+        SORO_UNROLL
+        for (int j = 0; j < 3; ++j) {
+            const double x = hv[a][0], y = hv[a][1], z = hv[a][2];
+            Y[a][0][j] = y * N[2][j] - z * N[1][j];
+            Y[a][1][j] = z * N[0][j] - x * N[2][j];
+            Y[a][2][j] = x * N[1][j] - y * N[0][j];
+        }
+    // regular: K_ab = V0 (lambda h_a h_b^T + 2 mu (h_a.h_b) I + [h_a]x N [h_b]x), N = beta M
+    // general: K_ab = V0 (lambda h_a h_b^T + mu h_b h_a^T + mu (h_a.h_b) I + [h_a]x N [h_b]x)
+    const double cDot = kGeneral ? m.mu : 2 * m.mu;
+    double K[3][3][3][3];  // [a][b][i][k]
+    SORO_UNROLL
+    for (int b = 0; b < 3; ++b)
+        SORO_UNROLL
+        for (int a = 0; a <= b; ++a) {
+            const double* hb = h[b];
+            const double* ha = hv[a];
+            const double d = cDot * (ha[0] * hb[0] + ha[1] * hb[1] + ha[2] * hb[2]);
+            double B[3][3];
+            SORO_UNROLL
+            for (int i = 0; i < 3; ++i) {
+                const double* y = Y[a][i];
+                B[i][0] = m.lambda * ha[i] * hb[0] + (y[1] * hb[2] - y[2] * hb[1]);
+                B[i][1] = m.lambda * ha[i] * hb[1] + (y[2] * hb[0] - y[0] * hb[2]);
+                B[i][2] = m.lambda * ha[i] * hb[2] + (y[0] * hb[1] - y[1] * hb[0]);
+                if (kGeneral)
+                    SORO_UNROLL
+                    for (int k = 0; k < 3; ++k) B[i][k] += m.mu * hb[i] * ha[k];
+                B[i][i] += d;
+            }
+            SORO_UNROLL
+            for (int i = 0; i < 3; ++i)
+                SORO_UNROLL
+                for (int k = 0; k < 3; ++k) {
+                    // diagonal blocks: symmetric in exact arithmetic, symmetrized here
+                    const double v = a == b ? 0.5 * (B[i][k] + B[k][i]) : B[i][k];
+                    K[a][b][i][k] = v;
+                    K[b][a][k][i] = v;
+                }
+        }
+    writeElementBlocks(K, Ke);
+}
+
+// Symmetric 3x3 inverse by cofactors.
+Mat3 inverseSymmetric(const Mat3& A) {
+    const Mat3 C = cofactor(A);
+    return C / A.col(0).dot(C.col(0));
+}
+
+// Large stiffness in the frames of the element. F Q0 = Q Fh is the QR factorization of F Q0
+// (Fh upper triangular), and W = V0 psi_Hooke(Fh - I). For dF, X = Q^T dF Q0 Fh^-1 splits into
+// Omega = Q^T dQ = L - L^T (L = strictly lower part of X) and the upper-triangular
+// Ups = dFh Fh^-1 = X - Omega. With sh = sigma(Fh - I), N = Fh sh and Ss = Ups*(N^T) (Ups* the
+// adjoint of X -> Ups: Ss(i,j) = N(max(i,j), min(i,j)), symmetric), P = Q Ss Fh^-T Q0^T and
+//   Q^T dP Q0 Fh^T = Omega Ss + Ups*(C(Ups Fh) Fh^T + N^T Ups^T) - Ss Ups^T =: Xi(X).
+// Xi is tabulated on the basis X = e_j e_p^T (Ups = one unit entry at (min, max)), giving the
+// symmetric 9x9 A(i+3q, j+3p) = Xi(e_j e_p^T)(i, q); it is contracted with the gradients seen by
+// X, k_a = Fh^-T Q0^T g_a = U^-T e_(a-1) (U = Q^T Ds upper triangular, so k_a(p) = 0 for
+// p < a-1), and the 3x3 blocks are rotated by Q: K_ab = V0 Q (sum_qp k_a(q) A_qp k_b(p)) Q^T.
+// Fh^-1 only cancels analytically: returns false (Ke untouched) when a diagonal stretch of Fh is
+// below 1e-3 (a nearly flat or collapsing element), where the caller uses the AD tangent instead.
+bool largeStiffness(const TetRest& r, const Mat3& Q0, const Lame& m, const Mat3& F, Mat12& Ke) {
+    const Vec3 e1 = F * r.Dm.col(0), e2 = F * r.Dm.col(1), e3 = F * r.Dm.col(2);
+    const Mat3 Q = edgeFrame<double>(e1, e2);
+    Mat3 Fhm = Q.transpose() * F * Q0;
+    double Fh[3][3];
+    SORO_UNROLL
+    for (int i = 0; i < 3; ++i)
+        SORO_UNROLL
+        for (int j = 0; j < 3; ++j) Fh[i][j] = j >= i ? Fhm(i, j) : 0.0;  // upper triangular (round-off)
+    if (!(std::min(std::min(std::abs(Fh[0][0]), std::abs(Fh[1][1])), std::abs(Fh[2][2])) > 1e-3)) return false;
+    // sh = sigma(Fh - I), N = Fh sh, B = Fh Fh^T, Ss(i,j) = N(max, min)
+    const double trH = Fh[0][0] + Fh[1][1] + Fh[2][2] - 3;
+    double sh[3][3], N[3][3], B[3][3], Ss[3][3];
+    SORO_UNROLL
+    for (int i = 0; i < 3; ++i)
+        SORO_UNROLL
+        for (int j = 0; j < 3; ++j) sh[i][j] = m.mu * (Fh[i][j] + Fh[j][i]) + (i == j ? m.lambda * trH - 2 * m.mu : 0.0);
+    SORO_UNROLL
+    for (int i = 0; i < 3; ++i)
+        SORO_UNROLL
+        for (int j = 0; j < 3; ++j) {
+            double n = 0, b = 0;
+            SORO_UNROLL
+            for (int l = i; l < 3; ++l) {
+                n += Fh[i][l] * sh[l][j];
+                b += Fh[i][l] * Fh[j][l];
+            }
+            N[i][j] = n;
+            B[i][j] = b;
+        }
+    SORO_UNROLL
+    for (int i = 0; i < 3; ++i)
+        SORO_UNROLL
+        for (int j = 0; j < 3; ++j) Ss[i][j] = i >= j ? N[i][j] : N[j][i];
+    // A[i+3q][j+3p] for q <= p (the rest by symmetry)
+    double A[9][9];
+    SORO_UNROLL
+    for (int p = 0; p < 3; ++p)
+        SORO_UNROLL
+        for (int j = 0; j < 3; ++j) {
+            const int lo = std::min(j, p), hi = std::max(j, p);
+            // T(i,c) = mu d(i,lo) B(c,hi) + mu Fh(hi,i) Fh(c,lo) + lambda Fh(hi,lo) Fh(c,i) + d(c,lo) N(hi,i)
+            double T[3][3];
+            SORO_UNROLL
+            for (int i = 0; i < 3; ++i)
+                SORO_UNROLL
+                for (int c = i; c < 3; ++c)
+                    T[i][c] = m.mu * ((i == lo ? B[c][hi] : 0.0) + Fh[hi][i] * Fh[c][lo]) + m.lambda * Fh[hi][lo] * Fh[c][i] +
+                              (c == lo ? N[hi][i] : 0.0);
+            SORO_UNROLL
+            for (int c = 0; c <= p; ++c)
+                SORO_UNROLL
+                for (int i = 0; i < 3; ++i) {
+                    double xi = i <= c ? T[i][c] : T[c][i];
+                    if (c == lo) xi -= Ss[i][hi];
+                    if (p < j) {  // Omega = e_j e_p^T - e_p e_j^T
+                        if (i == j) xi += Ss[p][c];
+                        if (i == p) xi -= Ss[j][c];
+                    }
+                    A[i + 3 * c][j + 3 * p] = xi;
+                }
+        }
+    SORO_UNROLL
+    for (int p = 0; p < 3; ++p)
+        SORO_UNROLL
+        for (int q = p + 1; q < 3; ++q)
+            SORO_UNROLL
+            for (int i = 0; i < 3; ++i)
+                SORO_UNROLL
+                for (int j = 0; j < 3; ++j) A[i + 3 * q][j + 3 * p] = A[j + 3 * p][i + 3 * q];
+    // k_a = row a-1 of U^-1, U = Q^T [e1 e2 e3]; times V0 on one side
+    Mat3 U = Mat3::Zero();
+    U(0, 0) = Q.col(0).dot(e1);
+    U(0, 1) = Q.col(0).dot(e2);
+    U(1, 1) = Q.col(1).dot(e2);
+    SORO_UNROLL
+    for (int i = 0; i < 3; ++i) U(i, 2) = Q.col(i).dot(e3);
+    const Mat3 Ui = inverseUpperTriangular(U);
+    // C[b][i+3q][j] = V0 sum_{p >= b} A(i+3q, j+3p) k_b(p)   (b = a-1 = 0..2 here)
+    double C[3][9][3];
+    SORO_UNROLL
+    for (int b = 0; b < 3; ++b)
+        SORO_UNROLL
+        for (int j = 0; j < 3; ++j)
+            SORO_UNROLL
+            for (int row = 0; row < 9; ++row) {
+                double v = 0;
+                SORO_UNROLL
+                for (int p = b; p < 3; ++p) v += A[row][j + 3 * p] * Ui(b, p);
+                C[b][row][j] = r.volume * v;
+            }
+    // K_ab = Q (sum_{q >= a} k_a(q) C_b(q)) Q^T for a <= b, mirrored
+    double K[3][3][3][3];
+    SORO_UNROLL
+    for (int b = 0; b < 3; ++b)
+        SORO_UNROLL
+        for (int a = 0; a <= b; ++a) {
+            Mat3 Kh;
+            SORO_UNROLL
+            for (int j = 0; j < 3; ++j)
+                SORO_UNROLL
+                for (int i = 0; i < 3; ++i) {
+                    double v = 0;
+                    SORO_UNROLL
+                    for (int q = a; q < 3; ++q) v += Ui(a, q) * C[b][i + 3 * q][j];
+                    Kh(i, j) = v;
+                }
+            if (a == b) Kh = 0.5 * (Kh + Kh.transpose());
+            const Mat3 Kg = Q * Kh * Q.transpose();
+            SORO_UNROLL
+            for (int k = 0; k < 3; ++k)
+                SORO_UNROLL
+                for (int i = 0; i < 3; ++i) {
+                    K[a][b][i][k] = Kg(i, k);
+                    K[b][a][k][i] = Kg(i, k);
+                }
+        }
+    writeElementBlocks(K, Ke);
+    return true;
 }
 
 }  // namespace
@@ -196,7 +479,9 @@ Mat9 CorotationalTetrahedronFEM::calcTangent(int e, const Mat3& F) const {
     // Polar: dP = R Phi(R^T dF), Phi(M) = [w]x sigma + C(M - [w]x S), w = G^-1 vee(M - M^T).
     // For the basis M = e_k e_L^T, vee(M - M^T) = e_L x e_k = eps_Lkm e_m, so w = eps_Lkm G^-1 e_m:
     // Phi = C + eps_Lkm T_m with T_m = [G^-1 e_m]x sigma - C([G^-1 e_m]x S).
-    const Polar p = calcPolar(F);
+    bool bySvd;
+    Polar p = calcPolar(F, bySvd);
+    if (!bySvd) p.Ginv = (p.S.trace() * Mat3::Identity() - p.S).inverse();
     const Mat3 sigma = hookeStress<Mat3>(p.S - Mat3::Identity(), m);
     Mat3 T[3];
     for (int c = 0; c < 3; ++c) {
@@ -215,6 +500,35 @@ Mat9 CorotationalTetrahedronFEM::calcTangent(int e, const Mat3& F) const {
     for (int J = 0; J < 3; ++J)
         for (int L = 0; L < 3; ++L) A.block<3, 3>(3 * J, 3 * L) = p.R * Phi.block<3, 3>(3 * J, 3 * L) * p.R.transpose();
     return A;
+}
+
+void CorotationalTetrahedronFEM::calcElementStiffnessMatrix(int e, const Mat3& F, Mat12& Ke) const {
+    const TetRest& r = getElements().getRest(e);
+    const Lame& m = lame_[e];
+    if (useEdgeFrame(e, F)) {
+        if (!largeStiffness(r, restFrame_[e], m, F, Ke)) getElements().calcElementStiffness(e, calcTangent(e, F), Ke);
+        return;
+    }
+    bool bySvd;
+    const Polar p = calcPolar(F, bySvd);
+    const double trS = p.S.trace();
+    const double beta = 2 * m.mu - m.lambda * (trS - 3);
+    Mat3 N;
+    if (!bySvd) {
+        // M = R G^-1 R^T = (tr(V) I - V)^-1 with V = R S R^T; N = beta M - mu I, whose -mu I part
+    // cancels mu h_b h_a^T - mu (h_a.h_b) I (polarStiffness<false> takes N = beta M)
+        const Mat3 V = F * p.R.transpose();  // = R S R^T
+        Mat3 Gs = -0.5 * (V + V.transpose());
+        Gs.diagonal().array() += trS;
+        N = beta * inverseSymmetric(Gs);
+        polarStiffness<false>(r, m, p.R, N, Ke);
+    } else {
+        Mat3 G = -p.S;
+        G.diagonal().array() += trS;
+        N = p.R * (beta * p.Ginv - m.mu * (G * p.Ginv)) * p.R.transpose();
+        N = 0.5 * (N + N.transpose());
+        polarStiffness<true>(r, m, p.R, N, Ke);
+    }
 }
 
 double CorotationalTetrahedronFEM::calcElementVonMises(int e, const Mat3& F) const {

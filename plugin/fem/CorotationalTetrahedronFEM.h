@@ -22,11 +22,20 @@
 // Omega = Q^T dQ has strictly lower part that of Q^T dF [d1 d2] U2^-1 (d1, d2 the rest edges), and
 //   P = R sigma(sym H) + Q Z U2^-T [d1 d2]^T,  Z = strictly lower part of (N - N^T)
 //   (first two columns), N = Q^T F sigma Q0,
-// the second term being the derivative of R at fixed sigma (it vanishes at rest). dP/dF is
-// computed exactly by forward-mode automatic differentiation of P over the 9 entries of F
-// (Eigen's AutoDiffScalar, fixed size, no heap). If the first edge or the first face degenerates
-// (|e1| or |e1 x e2| below 1e-9 of its rest value) the element falls back to the Polar rotation.
+// the second term being the derivative of R at fixed sigma (it vanishes at rest). dP/dF
+// (calcTangent) is computed exactly by forward-mode automatic differentiation of P over the 9
+// entries of F (Eigen's AutoDiffScalar, fixed size, no heap). If the first edge or the first face
+// degenerates (|e1| or |e1 x e2| below 1e-9 of its rest value) the element falls back to the Polar
+// rotation.
 //
+// Stiffness blocks (addStiffness) are built in closed form, not by contracting dP/dF:
+// Polar, with h_a = R g_a, G = tr(S) I - S and beta = 2 mu - lambda tr(S - I):
+//   K_ab = V0 (lambda h_a h_b^T + 2 mu (h_a.h_b) I + beta [h_a]x R G^-1 R^T [h_b]x)
+// (R K0 R^T plus the rotation terms; with the pseudo-inverse of G where it is singular, see the .cpp).
+// Large: F Q0 = Q Fh is a QR factorization (Fh upper triangular, W = V0 psi_Hooke(Fh - I)); the
+// tangent is tabulated in the element frames on the 9 unit directions of Q^T dF Q0 Fh^-1 and
+// contracted with the frame gradients (the AD tangent is used where Fh has a diagonal entry below
+// 1e-3: nearly flat elements). Both equal the contraction of calcTangent to round-off.
 // Von Mises stress: of the corotated small-strain stress sigma(sym H) (rotation invariant).
 #include "fem/TetForceField.h"
 
@@ -55,6 +64,9 @@ protected:
     Mat3 calcFirstPiola(int e, const Mat3& F) const override;
     Mat9 calcTangent(int e, const Mat3& F) const override;
     double calcElementVonMises(int e, const Mat3& F) const override;
+    // K_e in closed form (Polar: structured R K0 R^T plus the rotation terms; Large: the tangent of
+    // the edge frame in the element's frames), equal to contracting calcTangent.
+    void calcElementStiffnessMatrix(int e, const Mat3& F, Mat12& Ke) const override;
 
 private:
     bool useEdgeFrame(int e, const Mat3& F) const;  // Large and not degenerate

@@ -8,6 +8,14 @@
 namespace soro::fem {
 
 namespace {
+// Full unrolling of the fixed-size loops of the contraction.
+#if defined(__GNUC__) && !defined(__clang__)
+#define SORO_PRAGMA(x) _Pragma(#x)
+#define SORO_UNROLL SORO_PRAGMA(GCC unroll 9)
+#else
+#define SORO_UNROLL
+#endif
+
 std::vector<Vec3> toPoints(const Eigen::Ref<const Eigen::VectorXd>& x) {
     if (x.size() % 3 != 0)
         throw std::invalid_argument("TetElements: rest position vector size " + std::to_string(x.size()) +
@@ -85,28 +93,53 @@ void TetElements::addElementForce(int e, const Mat3& P, Eigen::Ref<Eigen::Vector
 
 void TetElements::calcElementStiffness(int e, const Mat9& A, Mat12& Ke) const {
     const TetRest& r = data_[e];
-    const Mat3 g = r.DmInv.transpose();  // column b = g_{b+1}
-    // AB(iJ, 3b+k) = sum_L A(iJ, k+3L) g_bL: the tangent applied to dF = dx_b g_b^T.
+    contractElementTangent(A, r.DmInv.transpose(), r.volume, Ke);  // column b of Dm^-T is g_{b+1}
+}
+
+void contractElementTangent(const Mat9& A, const Mat3& g, double V0, Mat12& Ke) {
+    // AB(iJ, 3b+k) = V0 sum_L A(iJ, k+3L) g_bL: the tangent applied to dF = dx_b g_b^T (nodes
+    // 1..3), column by column (contiguous, vectorized).
     Mat9 AB;
-    for (int b = 0; b < 3; ++b)
-        for (int k = 0; k < 3; ++k)
-            AB.col(3 * b + k) = A.col(k) * g(0, b) + A.col(k + 3) * g(1, b) + A.col(k + 6) * g(2, b);
-    // K9(3a+i, 3b+k) = V0 sum_J g_aJ AB(i+3J, 3b+k): nodes 1..3.
-    Mat9 K9;
-    for (int a = 0; a < 3; ++a)
-        for (int i = 0; i < 3; ++i)
-            K9.row(3 * a + i) = r.volume * (AB.row(i) * g(0, a) + AB.row(i + 3) * g(1, a) + AB.row(i + 6) * g(2, a));
-    // Node 0 rows/columns from g_0 = -(g_1 + g_2 + g_3).
-    Ke.bottomRightCorner<9, 9>() = K9;
     for (int b = 0; b < 3; ++b) {
-        const Mat3 col = -(K9.block<3, 3>(0, 3 * b) + K9.block<3, 3>(3, 3 * b) + K9.block<3, 3>(6, 3 * b));
-        Ke.block<3, 3>(0, 3 * b + 3) = col;
+        const double g0 = V0 * g(0, b), g1 = V0 * g(1, b), g2 = V0 * g(2, b);
+        for (int k = 0; k < 3; ++k) AB.col(3 * b + k) = A.col(k) * g0 + A.col(k + 3) * g1 + A.col(k + 6) * g2;
     }
-    for (int a = 0; a < 3; ++a) {
-        const Mat3 row = -(K9.block<3, 3>(3 * a, 0) + K9.block<3, 3>(3 * a, 3) + K9.block<3, 3>(3 * a, 6));
-        Ke.block<3, 3>(3 * a + 3, 0) = row;
-    }
-    Ke.block<3, 3>(0, 0) = -(Ke.block<3, 3>(0, 3) + Ke.block<3, 3>(0, 6) + Ke.block<3, 3>(0, 9));
+    // Blocks a <= b of nodes 1..3: K_ab(:, k) = sum_J g_aJ AB(3J..3J+2, 3b+k); K_ba = K_ab^T.
+    double K[3][3][3][3];  // [a][b][i][k]
+    SORO_UNROLL
+    for (int b = 0; b < 3; ++b)
+        SORO_UNROLL
+        for (int c = 0; c <= b; ++c)
+            SORO_UNROLL
+            for (int k = 0; k < 3; ++k) {
+                const double* col = AB.col(3 * b + k).data();
+                SORO_UNROLL
+                for (int i = 0; i < 3; ++i) {
+                    const double v = g(0, c) * col[i] + g(1, c) * col[i + 3] + g(2, c) * col[i + 6];
+                    K[c][b][i][k] = v;
+                    K[b][c][k][i] = v;
+                }
+            }
+    // Node 0 from g_0 = -(g_1 + g_2 + g_3): K_0b = -sum_a K_ab, K_00 = -sum_b K_0b.
+    double* ke = Ke.data();  // Ke(r, c) = ke[r + 12 c]
+    double K00[3][3] = {};
+    SORO_UNROLL
+    for (int b = 0; b < 3; ++b)
+        SORO_UNROLL
+        for (int k = 0; k < 3; ++k)
+            SORO_UNROLL
+            for (int i = 0; i < 3; ++i) {
+                const double v = -(K[0][b][i][k] + K[1][b][i][k] + K[2][b][i][k]);  // K_0b(i, k)
+                ke[i + 12 * (3 * b + 3 + k)] = v;
+                ke[3 * b + 3 + k + 12 * i] = v;
+                K00[i][k] -= v;
+                SORO_UNROLL
+                for (int c = 0; c < 3; ++c) ke[3 * c + 3 + i + 12 * (3 * b + 3 + k)] = K[c][b][i][k];
+            }
+    SORO_UNROLL
+    for (int k = 0; k < 3; ++k)
+        SORO_UNROLL
+        for (int i = 0; i < 3; ++i) ke[i + 12 * k] = K00[i][k];
 }
 
 }  // namespace soro::fem

@@ -56,4 +56,11 @@ private:
     std::vector<TetRest> data_;
 };
 
+// The contraction behind calcElementStiffness, for any gradients: with g = [g_1 g_2 g_3] (columns,
+// g_0 = -(g_1+g_2+g_3)) and a 9x9 tangent A on column-major vec (index i + 3J),
+//   Ke_ab,ik = V0 sum_JL g_aJ A(i+3J, k+3L) g_bL      (12x12, node-major; A need not be symmetric,
+// but only the blocks a <= b are computed and the others are their transposes, so Ke is symmetric
+// exactly when A(iJ,kL) = A(kL,iJ), as for every tangent d2psi/dF2).
+void contractElementTangent(const Mat9& A, const Mat3& g, double V0, Mat12& Ke);
+
 }  // namespace soro::fem

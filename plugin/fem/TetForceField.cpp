@@ -24,9 +24,13 @@ void TetForceField::addStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, Ele
     // K_e = V0 B^T (dP/dF) B, handed to the sink element by element
     Mat12 Ke;
     for (int e = 0; e < elements_.getNumElements(); ++e) {
-        elements_.calcElementStiffness(e, calcTangent(e, elements_.calcDeformationGradient(x, e)), Ke);
+        calcElementStiffnessMatrix(e, elements_.calcDeformationGradient(x, e), Ke);
         K.addElementMatrix(elements_.getTet(e), Ke);
     }
+}
+
+void TetForceField::calcElementStiffnessMatrix(int e, const Mat3& F, Mat12& Ke) const {
+    elements_.calcElementStiffness(e, calcTangent(e, F), Ke);
 }
 
 std::vector<double> TetForceField::calcVonMisesStress(const Eigen::Ref<const Eigen::VectorXd>& x) const {

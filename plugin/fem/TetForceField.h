@@ -6,7 +6,8 @@
 //   f(x)  = -dW/dx:      f_a -= V0 P g_a                  (mN), P = d psi / dF
 //   K(x)  = d2W/dx2:     K_e = V0 B^T (dP/dF) B           (mN/mm), one 12x12 block per element
 // (see TetElements.h for F, g_a, B). Models implement the per-element psi, P, dP/dF and the
-// Cauchy stress; the loops, the scatter and the 9x9 -> 12x12 contraction live here only once.
+// Cauchy stress; the loops, the scatter and the 9x9 -> 12x12 contraction live here only once
+// (a model may replace the contraction by a direct form of K_e: calcElementStiffnessMatrix).
 #include "fem/TetElements.h"
 
 #include <stdexcept>
@@ -53,6 +54,10 @@ protected:
     virtual Mat3 calcFirstPiola(int e, const Mat3& F) const = 0;
     virtual Mat9 calcTangent(int e, const Mat3& F) const = 0;
     virtual double calcElementVonMises(int e, const Mat3& F) const = 0;
+    // The 12x12 stiffness block K_e = V0 B^T (dP/dF) B of element e at F (what addStiffness hands
+    // to the sink). The default contracts calcTangent(e, F) (TetElements::calcElementStiffness);
+    // a model may override it with a cheaper direct form of the same matrix.
+    virtual void calcElementStiffnessMatrix(int e, const Mat3& F, Mat12& Ke) const;
 
 private:
     TetElements elements_;

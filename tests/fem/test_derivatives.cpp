@@ -5,7 +5,10 @@
 #include "Models.h"
 #include "fem/BoxMesh.h"
 
+#include <algorithm>
+#include <cstdio>
 #include <gtest/gtest.h>
+#include <string>
 
 namespace soro::fem::test {
 namespace {
@@ -70,6 +73,59 @@ TEST(DerivativesLargeStrain, CorotationalAndHyperelasticUnderLargeStrain) {
         EXPECT_LT(err.force, 1e-6);
         EXPECT_LT(err.stiffness, 1e-6);
         EXPECT_LT(err.symmetry, 1e-10);
+    }
+}
+
+}  // namespace
+}  // namespace soro::fem::test
+
+namespace soro::fem::test {
+namespace {
+
+// Exposes the per-element stiffness paths of the corotational field: the closed-form 12x12 block
+// (what addStiffness uses) and the contraction of the 9x9 tangent dP/dF (forward-mode AD for
+// Large, the rotation-derivative formula for Polar), which must agree to round-off.
+class CorotationalProbe : public CorotationalTetrahedronFEM {
+public:
+    using CorotationalTetrahedronFEM::CorotationalTetrahedronFEM;
+    Mat12 direct(int e, const Mat3& F) const {
+        Mat12 Ke;
+        calcElementStiffnessMatrix(e, F, Ke);
+        return Ke;
+    }
+    Mat12 contracted(int e, const Mat3& F) const {
+        Mat12 Ke;
+        getElements().calcElementStiffness(e, calcTangent(e, F), Ke);
+        return Ke;
+    }
+};
+
+TEST(DerivativesClosedForm, CorotationalBlocksEqualTangentContraction) {
+    Fixture fx;
+    std::mt19937 rng(4321);
+    std::normal_distribution<double> n(0, 1);
+    for (auto method : {CorotationalTetrahedronFEM::Method::Polar, CorotationalTetrahedronFEM::Method::Large}) {
+        const CorotationalProbe probe(fx.elements, fx.lame, method);
+        double worst = 0;
+        for (int trial = 0; trial < 200; ++trial) {
+            // F = Q (I + D), |D| from 0.01 (near rest) to 0.5 (strong shear/compression); some
+            // trials reflected (det F < 0: Polar's SVD path, Large's edge frame)
+            const double amp = trial < 100 ? 0.01 * (1 + trial % 50) : 0.5;
+            Mat3 D;
+            for (int k = 0; k < 9; ++k) D(k) = amp * n(rng);
+            Mat3 F = randomRotation(rng) * (Mat3::Identity() + D);
+            if (trial % 10 == 9) F.col(0) = -F.col(0);
+            const int e = trial % fx.elements.getNumElements();
+            const Mat12 A = probe.direct(e, F), B = probe.contracted(e, F);
+            const double err = (A - B).cwiseAbs().maxCoeff() / B.cwiseAbs().maxCoeff();
+            worst = std::max(worst, err);
+            EXPECT_LT(err, 1e-10) << "trial " << trial;
+            EXPECT_LT((A - A.transpose()).cwiseAbs().maxCoeff(), 1e-12 * B.cwiseAbs().maxCoeff());
+        }
+        RecordProperty(method == CorotationalTetrahedronFEM::Method::Polar ? "polar_worst" : "large_worst",
+                       std::to_string(worst));
+        std::printf("closed form vs contracted tangent (%s): worst relative difference %.3g\n",
+                    method == CorotationalTetrahedronFEM::Method::Polar ? "Polar" : "Large", worst);
     }
 }
 

@@ -133,14 +133,16 @@ TEST(ForceFields, NeoHookeanInvertedElementIsDetected) {
 
 TEST(ForceFields, OtherModelsStayFiniteWhenInvertedOrCollapsed) {
     Fixture fx;
-    // An inverted element, then a body collapsed to a point (F = 0) and onto a line
+    // An inverted element, then a body collapsed to a point (F = 0), onto a line and onto a plane
+    // (flat elements with independent edges: the Large edge frame stays defined)
     Eigen::VectorXd inverted = fx.X;
     const Tet& t = fx.elements.getTet(5);
     inverted.segment<3>(3 * t[0]) = 2 * inverted.segment<3>(3 * t[1]) - inverted.segment<3>(3 * t[0]);
     Mat3 line = Mat3::Zero();
     line(0, 0) = 1;
+    const Mat3 plane = Eigen::Vector3d(1, 1, 0).asDiagonal();
     const Eigen::VectorXd states[] = {inverted, transform(fx.X, Mat3::Zero(), Vec3(1, 1, 1)),
-                                      transform(fx.X, line, Vec3::Zero())};
+                                      transform(fx.X, line, Vec3::Zero()), transform(fx.X, plane, Vec3::Zero())};
     for (const auto& x : states)
         for (const auto& m : fx.models) {
             if (m.name == "NeoHookean") continue;
