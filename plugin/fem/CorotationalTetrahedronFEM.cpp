@@ -434,8 +434,9 @@ bool CorotationalTetrahedronFEM::useEdgeFrame(int e, const Mat3& F) const {
     // Edge frame defined: |e1| and |e1 x e2| not collapsed relative to rest
     const Mat3& Dm = getElements().getRest(e).Dm;
     const Vec3 e1 = F * Dm.col(0), e2 = F * Dm.col(1);
-    const double l1 = Dm.col(0).norm(), a2 = Dm.col(0).cross(Dm.col(1)).norm();
-    return e1.norm() > 1e-9 * l1 && e1.cross(e2).norm() > 1e-9 * a2;
+    // |e1| > 1e-9 |d1| and |e1 x e2| > 1e-9 |d1 x d2|, compared squared (no square roots)
+    return e1.squaredNorm() > 1e-18 * Dm.col(0).squaredNorm() &&
+           e1.cross(e2).squaredNorm() > 1e-18 * Dm.col(0).cross(Dm.col(1)).squaredNorm();
 }
 
 Mat3 CorotationalTetrahedronFEM::calcElementRotation(int e, const Mat3& F) const {
