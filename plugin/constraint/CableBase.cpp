@@ -54,3 +54,22 @@ void CableBase::addRow(const Eigen::VectorXd& x, Eigen::Ref<Eigen::MatrixXd> row
 }
 
 }  // namespace soro
+
+namespace soro {
+
+void CableBase::calcGeometricStiffness(const Eigen::VectorXd& x, double tension, Eigen::Ref<Eigen::MatrixXd> J,
+                                       Eigen::Ref<Eigen::MatrixXd> G) const {
+    std::vector<Vec3> p;
+    cablePoints(x, p);
+    geometry_->calcLengthHessian(p, G);
+    G *= tension;
+    // J: one 3-row block per cable point, the mapping of that point to the body.
+    J.setZero();
+    for (size_t k = 0; k < selected_.size(); ++k) {
+        Eigen::MatrixXd onPoints = Eigen::MatrixXd::Zero(3, 3 * points_.size());
+        onPoints.block<3, 3>(0, 3 * selected_[k]).setIdentity();
+        points_.addRowsToBody(onPoints, J.middleRows(3 * static_cast<Eigen::Index>(k), 3));
+    }
+}
+
+}  // namespace soro

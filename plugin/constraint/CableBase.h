@@ -47,6 +47,11 @@ public:
     double calcLength(const Eigen::VectorXd& x) const;
     // row (1 x 3n) += H = -dL/dx at x.
     void addRow(const Eigen::VectorXd& x, Eigen::Ref<Eigen::MatrixXd> row) const;
+    // The cable's geometric stiffness lambda d2L/dx2 = J^T G J in factored form: J (3k x 3n) maps
+    // the body DOFs to the k cable points, G = lambda d2L/dp2 (3k x 3k).
+    void calcGeometricStiffness(const Eigen::VectorXd& x, double tension, Eigen::Ref<Eigen::MatrixXd> J,
+                                Eigen::Ref<Eigen::MatrixXd> G) const;
+    int getCablePointCount() const { return static_cast<int>(selected_.size()); }
     // The command at the start of a run.
     virtual ActuatorCommand getInitialCommand() const = 0;
 

@@ -8,7 +8,10 @@
 #include "softbody/MechanicalObject.h"
 #include "solver/SoftBodySolver.h"
 
+#include <Eigen/LU>
+
 #include <algorithm>
+#include <cmath>
 #include <ostream>
 
 namespace soro {
@@ -94,29 +97,33 @@ public:
         ConstraintState& constraints = component_.updState(state);
         Eigen::VectorXd x = bodyState.x, v = bodyState.v;
         const Eigen::VectorXd lambdaPrev = constraints.lambda;
-        const int m = static_cast<int>(commands_.size()), n3 = static_cast<int>(x.size());
+        const int m = static_cast<int>(commands_.size());
+        Eigen::VectorXd lambda = lambdaPrev;
+        space_.saturated.assign(m, false);
+        space_.newtonIterations = 0;
 
-        // 1. Free motion with the current tensions held (skipped at k = 0: report the rest state).
-        if (sample.index > 0) {
+        Eigen::VectorXd r;
+        if (sample.index == 0) {
+            // The initial sample: the constraint space at rest, no motion.
+            linearize(x, nullptr);
+        } else if (stepper_->calcResidual(x, component_.getSolver().getExternalForce(), r)) {
+            // Quasi-static: Newton on the coupled problem f_ext + f(x) + H(x)^T lambda = 0 with the
+            // actuator conditions; its first iteration is the free motion of design.md with the
+            // tensions held, each one solves the box QP on the linearization (Eq. 4-5, 9).
+            solveCoupled(x, lambda, constraints.deltaA, sample);
+        } else {
+            // Dynamic: one implicit step with the tensions held, then the correction in A (Eq. 9).
             Eigen::VectorXd load = component_.getSolver().getExternalForce();
             if (m > 0) load += calcActuatorRows(x).transpose() * lambdaPrev;
             stepper_->freeMotion(x, v, load);
+            Eigen::MatrixXd Y = linearize(x, nullptr);
+            if (m > 0) {
+                lambda = solveTensions(lambdaPrev, constraints.deltaA);
+                stepper_->correct(x, v, Y * (lambda - lambdaPrev));
+            }
         }
-        // 2. Rows and free values at x_free.
-        Eigen::MatrixXd Ha = calcActuatorRows(x), He = calcEffectorRows(x);
-        space_.deltaAFree = calcShortening(x);
-        space_.deltaEFree = calcEffectorValues(x);
-        // 3. Compliance: Y = A^-1 H_a^T, one multi-column solve.
-        fem::CholmodSolver& factor = stepper_->updOperatorFactor(x);
-        Eigen::MatrixXd Y = m > 0 ? factor.solve(Ha.transpose()) : Eigen::MatrixXd(n3, 0);
-        space_.Waa = Ha * Y;
-        space_.Wea = He * Y;
-        // 4. Tensions.
-        Eigen::VectorXd lambda = lambdaPrev;
-        space_.saturated.assign(m, false);
-        if (m > 0 && sample.index > 0) lambda = solveTensions(lambdaPrev, constraints.deltaA);
-        // 5. Correction (Eq. 9) and the measured results.
-        if (m > 0 && sample.index > 0) stepper_->correct(x, v, Y * (lambda - lambdaPrev));
+
+        // The measured results at x_{k+1}.
         space_.lambda = lambda;
         space_.deltaA = calcShortening(x);
         space_.deltaE = calcEffectorValues(x);
@@ -132,13 +139,95 @@ public:
         space_.time = sample.time;
         // Back into the State: the body, the tensions, the mapped points.
         bodyState.x = x;
-        bodyState.v = v;
+        if (sample.index > 0 && !r.size()) bodyState.v = v;
+        if (r.size()) bodyState.v.setZero();
         constraints.lambda = lambda;
         constraints.deltaA = space_.deltaA;
         updateMappedPoints(state, x);
     }
 
 private:
+    // Rows, operator factor and compliance at x (Eq. 4-5): Y = A^-1 H_a^T (returned), W_aa, W_ea,
+    // and delta_free = delta(x) + H z where z = A^-1 r is the Newton correction of a residual r
+    // (none: z = 0). All right-hand sides in one multi-column solve.
+    Eigen::MatrixXd linearize(const Eigen::VectorXd& x, const Eigen::VectorXd* residual, Eigen::VectorXd* z = nullptr,
+                              const Eigen::VectorXd* tensions = nullptr) {
+        const int m = static_cast<int>(commands_.size());
+        Eigen::MatrixXd Ha = calcActuatorRows(x), He = calcEffectorRows(x);
+        fem::CholmodSolver& factor = stepper_->updOperatorFactor(x);
+        // The cables' geometric stiffness J^T G J (quasi-static Newton), applied by Woodbury:
+        // (K + J^T G J)^-1 B = K^-1 B - K^-1 J^T (I + G J K^-1 J^T)^-1 G J K^-1 B.
+        Eigen::MatrixXd J, G;
+        if (tensions) calcGeometricStiffness(x, *tensions, J, G);
+        const Eigen::Index p = J.rows();
+        Eigen::MatrixXd rhs(x.size(), m + (residual ? 1 : 0) + p);
+        rhs.leftCols(m) = Ha.transpose();
+        if (residual) rhs.col(m) = *residual;
+        if (p > 0) rhs.rightCols(p) = J.transpose();
+        Eigen::MatrixXd solved = rhs.cols() > 0 ? factor.solve(rhs) : rhs;
+        if (p > 0) {
+            Eigen::MatrixXd KinvJt = solved.rightCols(p);
+            Eigen::MatrixXd S = Eigen::MatrixXd::Identity(p, p) + G * (J * KinvJt);
+            Eigen::MatrixXd B = solved.leftCols(solved.cols() - p);
+            solved.leftCols(B.cols()) = B - KinvJt * S.partialPivLu().solve(G * (J * B));
+        }
+        Eigen::MatrixXd Y = solved.leftCols(m);
+        space_.Waa = Ha * Y;
+        space_.Wea = He * Y;
+        space_.deltaAFree = calcShortening(x);
+        space_.deltaEFree = calcEffectorValues(x);
+        if (residual) {
+            *z = solved.col(m);
+            space_.deltaAFree += Ha * *z;
+            space_.deltaEFree += He * *z;
+        }
+        return Y;
+    }
+
+    // All cables' J (stacked) and G (block diagonal) at tensions lambda.
+    void calcGeometricStiffness(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda, Eigen::MatrixXd& J, Eigen::MatrixXd& G) const {
+        const auto& actuators = component_.getActuators();
+        Eigen::Index points = 0;
+        for (const CableBase* a : actuators) points += 3 * a->getCablePointCount();
+        J = Eigen::MatrixXd::Zero(points, x.size());
+        G = Eigen::MatrixXd::Zero(points, points);
+        Eigen::Index at = 0;
+        for (size_t i = 0; i < actuators.size(); ++i) {
+            const Eigen::Index k = 3 * actuators[i]->getCablePointCount();
+            actuators[i]->calcGeometricStiffness(x, lambda[static_cast<Eigen::Index>(i)], J.middleRows(at, k), G.block(at, at, k, k));
+            at += k;
+        }
+    }
+
+    // Newton iterations on the coupled static problem: at each, the correction z of the force
+    // residual and the compliance Y at x, the tensions from the box QP on
+    // delta_a_free + W_aa (lambda_new - lambda) (targets, bounds), then dx = z + Y dlambda.
+    // Converged when ||dx||_inf <= tolerance; W and delta_free are those of the last iteration.
+    void solveCoupled(Eigen::VectorXd& x, Eigen::VectorXd& lambda, const Eigen::VectorXd& deltaAPrev, const SampleInfo& sample) {
+        const int m = static_cast<int>(commands_.size());
+        const Eigen::VectorXd& fext = component_.getSolver().getExternalForce();
+        std::vector<double> history;
+        Eigen::VectorXd r, z;
+        for (int iteration = 1; iteration <= component_.newtonIterations.get(); ++iteration) {
+            Eigen::VectorXd load = fext;
+            if (m > 0) load += calcActuatorRows(x).transpose() * lambda;
+            stepper_->calcResidual(x, load, r);
+            Eigen::MatrixXd Y = linearize(x, &r, &z, &lambda);
+            Eigen::VectorXd lambdaNew = m > 0 ? solveTensions(lambda, deltaAPrev) : lambda;
+            Eigen::VectorXd dx = z + Y * (lambdaNew - lambda);
+            x += dx;
+            lambda = lambdaNew;
+            space_.newtonIterations = iteration;
+            history.push_back(dx.lpNorm<Eigen::Infinity>());
+            if (!std::isfinite(history.back())) break;
+            if (history.back() <= component_.tolerance.get()) return;
+        }
+        std::string text;
+        for (double h : history) text += (text.empty() ? "" : ", ") + formatValue(h);
+        throw std::runtime_error(component_.describe() + ": the constrained Newton iterations did not converge at sample " +
+                                 std::to_string(sample.index) + " (corrections, mm: " + text + ")");
+    }
+
     Eigen::MatrixXd calcActuatorRows(const Eigen::VectorXd& x) const {
         const auto& actuators = component_.getActuators();
         Eigen::MatrixXd H = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(actuators.size()), x.size());

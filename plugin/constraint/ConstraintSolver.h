@@ -2,7 +2,7 @@
 // The constraint pipeline of its node's soft body (SOFA's constraint solver + constraint
 // correction, in soro one component), at every sample k >= 1, in the order of design.md:
 //   1. free motion under f_ext + H_a(x_k)^T lambda_k (the current tensions held), by the node's
-//      StaticSolver or EulerImplicitSolver -> x_free;
+//      StaticSolver or EulerImplicitSolver -> x_free (quasi-static: one Newton correction z);
 //   2. rows H_a (cables: H = -dL/dx) and H_e (effectors), mapped to the body's DOFs;
 //   3. Y = A^-1 H_a^T (one multi-column solve with the operator factored at x_free),
 //      W_aa = H_a Y, W_ea = H_e Y, delta_free at x_free;
@@ -10,8 +10,12 @@
 //      bounds: an exact box-constrained QP (fem/BoxQP.h) whose KKT conditions are the cable
 //      conditions (target met, or tension at a bound with the cable slack / overloaded);
 //   5. correction x = x_free + Y (lambda - lambda_k) (Eq. 9); for dynamics v += dx / h.
-// lambda is kept in the Simbody State (so a copied State restores it). With a constant target the
-// samples converge to the exact nonlinear equilibrium (dlambda -> 0). Results: ConstraintSpace.
+// Quasi-static bodies repeat 1-5 as Newton iterations on the coupled problem
+// f_ext + f(x) + H(x)^T lambda = 0 with the actuator conditions until the correction is below
+// `tolerance`, so each sample ends at the exact nonlinear equilibrium. Dynamic bodies take one
+// linearized implicit step (as SOFA does). W excludes the cables' geometric stiffness
+// (lambda d2L/dx2), as SoftRobots' does. lambda is kept in the Simbody State (so a copied State
+// restores it). Results: ConstraintSpace.
 // Actuators and effectors are found in this node and the nodes below it.
 #include "constraint/ConstraintSpace.h"
 #include "core/Component.h"
@@ -36,6 +40,10 @@ class ConstraintSolver : public Component, public SoftBodyDriver {
 public:
     Attr<int> maxIterations{this, "maxIterations", 1000, "", "Iteration cap of the actuation QP (exact active-set; it stops far earlier)",
                             Check().atLeast(1)};
+    Attr<int> newtonIterations{this, "newtonIterations", 50, "", "Quasi-static bodies: most Newton iterations per sample on the coupled problem",
+                               Check().atLeast(1)};
+    Attr<double> tolerance{this, "tolerance", 1e-8, "mm", "Quasi-static bodies: converged when a Newton correction moves no node more than this",
+                           Check().positive()};
 
     void init(Scene& scene) override;
     void addToSystem(SystemBuilder& builder) override;

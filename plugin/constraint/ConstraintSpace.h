@@ -32,7 +32,8 @@ struct ConstraintSpace {
     Eigen::VectorXd cableLength;       // mm, measured
     Eigen::VectorXd effectorGoal;      // the goal values of the effector rows (mm)
     std::vector<bool> saturated;       // an actuator held at a force or displacement limit
-    int solverIterations = 0;          // of the actuation QP
+    int newtonIterations = 0;          // quasi-static: Newton iterations of the coupled problem at this sample
+    int solverIterations = 0;          // of the actuation QP (last solve)
     double solverResidual = 0;         // its KKT residual (mm)
 };
 

@@ -61,3 +61,23 @@ void CableGeometry::calcRow(const std::vector<Vec3>& points, Eigen::Ref<Eigen::V
 }
 
 }  // namespace soro::fem
+
+namespace soro::fem {
+
+void CableGeometry::calcLengthHessian(const std::vector<Vec3>& points, Eigen::Ref<Eigen::MatrixXd> hessian) const {
+    const Eigen::Index size = 3 * static_cast<Eigen::Index>(numPoints_);
+    if (hessian.rows() != size || hessian.cols() != size)
+        throw std::invalid_argument("CableGeometry: Hessian must be " + std::to_string(size) + " square");
+    hessian.setZero();
+    forEachSegment(points, [&](const Vec3& a, const Vec3& b, int iA, int iB, double length) {
+        const Vec3 u = (b - a) / length;
+        const Eigen::Matrix3d block = (Eigen::Matrix3d::Identity() - u * u.transpose()) / length;
+        hessian.block<3, 3>(3 * iB, 3 * iB) += block;
+        if (iA < 0) return;
+        hessian.block<3, 3>(3 * iA, 3 * iA) += block;
+        hessian.block<3, 3>(3 * iA, 3 * iB) -= block;
+        hessian.block<3, 3>(3 * iB, 3 * iA) -= block;
+    });
+}
+
+}  // namespace soro::fem

@@ -41,6 +41,10 @@ public:
     }
     // rowOnPoints = H = -dL/dp, 3(k+1) entries (point-major), overwritten.
     void calcRow(const std::vector<Vec3>& points, Eigen::Ref<Eigen::VectorXd> rowOnPoints) const;
+    // d2L/dp2 (3(k+1) square, point-major, overwritten): per segment a -> b of length l with
+    // u = (b - a)/l, the block (I - u u^T)/l on (b, b) and (a, a), its negative on (a, b) and (b, a)
+    // (the pull point is fixed). lambda d2L/dp2 is the geometric stiffness of a cable of tension lambda.
+    void calcLengthHessian(const std::vector<Vec3>& points, Eigen::Ref<Eigen::MatrixXd> hessian) const;
 
 private:
     // Calls segment(a, b, iA, iB, |b - a|) for each segment a -> b in cable order (iA = -1 for the

@@ -411,6 +411,7 @@ CorotationalTetrahedronFEM::CorotationalTetrahedronFEM(TetElements elements, std
     const TetElements& el = getElements();
     if (static_cast<int>(lame_.size()) != el.getNumElements())
         throw std::invalid_argument("CorotationalTetrahedronFEM: expected one Lame pair per element");
+    linear_ = std::make_unique<LinearTetrahedronFEM>(el, lame_);  // K0, for addPositiveStiffness
     // Rest edge frames (Large)
     restFrame_.resize(el.getNumElements());
     for (int e = 0; e < el.getNumElements(); ++e) {
@@ -534,6 +535,26 @@ void CorotationalTetrahedronFEM::calcElementStiffnessMatrix(int e, const Mat3& F
 
 double CorotationalTetrahedronFEM::calcElementVonMises(int e, const Mat3& F) const {
     return vonMises(hookeStress<Mat3>(calcElementRotation(e, F).transpose() * F - Mat3::Identity(), lame_[e]));
+}
+
+void CorotationalTetrahedronFEM::addPositiveStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, ElementMatrixSink& K) const {
+    // K0_e from the linear model of the same elements, rotated element by element.
+    struct Rotated : ElementMatrixSink {
+        const CorotationalTetrahedronFEM& field;
+        const Eigen::Ref<const Eigen::VectorXd>& x;
+        ElementMatrixSink& target;
+        int element = 0;
+        Rotated(const CorotationalTetrahedronFEM& f, const Eigen::Ref<const Eigen::VectorXd>& positions, ElementMatrixSink& t)
+            : field(f), x(positions), target(t) {}
+        void addElementMatrix(const Tet& nodes, const Mat12& K0) override {
+            const Mat3 R = field.calcRotation(x, element++);
+            Mat12 RK0Rt;
+            for (int a = 0; a < 4; ++a)
+                for (int b = 0; b < 4; ++b) RK0Rt.block<3, 3>(3 * a, 3 * b) = R * K0.block<3, 3>(3 * a, 3 * b) * R.transpose();
+            target.addElementMatrix(nodes, RK0Rt);
+        }
+    } rotated(*this, x, K);
+    linear_->addStiffness(getElements().getRestVector(), rotated);
 }
 
 }  // namespace soro::fem

@@ -37,7 +37,10 @@
 // contracted with the frame gradients (the AD tangent is used where Fh has a diagonal entry below
 // 1e-3: nearly flat elements). Both equal the contraction of calcTangent to round-off.
 // Von Mises stress: of the corotated small-strain stress sigma(sym H) (rotation invariant).
+#include "fem/LinearTetrahedronFEM.h"
 #include "fem/TetForceField.h"
+
+#include <memory>
 
 namespace soro::fem {
 
@@ -58,6 +61,9 @@ public:
     const std::vector<Lame>& getLame() const { return lame_; }
     // Rotation R of element e at positions x (3n).
     Mat3 calcRotation(const Eigen::Ref<const Eigen::VectorXd>& x, int e) const;
+    // SOFA's corotational tangent R K0 R^T per element (positive semi-definite; the exact tangent
+    // without the derivative of R), used where the exact one is indefinite.
+    void addPositiveStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, ElementMatrixSink& K) const override;
 
 protected:
     double calcEnergyDensity(int e, const Mat3& F) const override;
@@ -74,7 +80,8 @@ private:
 
     std::vector<Lame> lame_;
     Method method_;
-    std::vector<Mat3> restFrame_;  // Q0 per element (Large)
+    std::vector<Mat3> restFrame_;
+    std::unique_ptr<LinearTetrahedronFEM> linear_;  // the same elements, linear: K0_e  // Q0 per element (Large)
 };
 
 }  // namespace soro::fem

@@ -37,6 +37,11 @@ public:
     virtual void addForce(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> f) const = 0;
     // K += d2W/dx2 (symmetric), in mN/mm, one 12x12 block per element.
     virtual void addStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, ElementMatrixSink& K) const = 0;
+    // A positive semi-definite approximation of K, for Newton iterations where the exact tangent
+    // is indefinite (corotational elements under strong compression). Default: the exact K.
+    virtual void addPositiveStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, ElementMatrixSink& K) const {
+        addStiffness(x, K);
+    }
 };
 
 }  // namespace soro::fem

@@ -16,9 +16,12 @@ void SoftBodyModel::calcInternalForce(const Eigen::VectorXd& x, Eigen::VectorXd&
     if (restSpringStiffness.size()) f.array() -= restSpringStiffness.array() * (x - restPositions).array();
 }
 
-void SoftBodyModel::assembleStiffness(const Eigen::VectorXd& x, double kScale, SparseAssembler& A) const {
+void SoftBodyModel::assembleStiffness(const Eigen::VectorXd& x, double kScale, SparseAssembler& A, bool positive) const {
     A.setZero();
-    for (const ForceField* ff : forceFields) ff->addStiffness(x, A);
+    for (const ForceField* ff : forceFields) {
+        if (positive) ff->addPositiveStiffness(x, A);
+        else ff->addStiffness(x, A);
+    }
     if (restSpringStiffness.size()) A.addDiagonal(restSpringStiffness);
     if (kScale != 1.0) A.scale(kScale);
 }

@@ -32,7 +32,8 @@ struct SoftBodyModel {
     // f = f_int(x); throws what the force fields throw (InvertedElementError).
     void calcInternalForce(const Eigen::VectorXd& x, Eigen::VectorXd& f) const;
     // A = kScale * K(x) (+ the rest springs), into an assembler built by makeAssembler() (values set, not added).
-    void assembleStiffness(const Eigen::VectorXd& x, double kScale, SparseAssembler& A) const;
+    // positive: the force fields' positive semi-definite approximations instead of the exact K.
+    void assembleStiffness(const Eigen::VectorXd& x, double kScale, SparseAssembler& A, bool positive = false) const;
     // The assembler of this body's pattern and fixed DOFs.
     SparseAssembler makeAssembler() const;
     // Zeroes the fixed DOFs of v.

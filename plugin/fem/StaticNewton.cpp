@@ -31,7 +31,15 @@ double StaticNewton::calcPotential(const Eigen::VectorXd& x, const Eigen::Vector
 void StaticNewton::factor(const Eigen::VectorXd& x, int iteration, const NewtonReport& report) {
     try {
         model_.assembleStiffness(x, 1.0, K_);
-        solver_.factorize(K_);
+        try {
+            solver_.factorize(K_);
+        } catch (const NotPositiveDefiniteError&) {
+            // The exact tangent is indefinite here (e.g. corotational elements under strong
+            // compression): Newton goes on with the force fields' positive approximations.
+            ++positiveTangentFactorizations_;
+            model_.assembleStiffness(x, 1.0, K_, true);
+            solver_.factorize(K_);
+        }
     } catch (const NotPositiveDefiniteError& e) {
         throw NewtonError("the tangent stiffness is not positive definite at Newton iteration " + std::to_string(iteration) +
                               " (" + e.what() + "); is the body held by enough fixed nodes?",
@@ -74,6 +82,13 @@ NewtonReport StaticNewton::solveFrom(Eigen::VectorXd& x, const Eigen::VectorXd& 
             report.residualHistory.push_back(residual);
             if (!std::isfinite(residual)) break;
             if (residual <= settings_.residualTolerance * scale) {
+                converged = true;
+                break;
+            }
+            // Round-off floor: near the tolerance, a Newton iteration that no longer halves the
+            // residual has reached the precision of the force evaluation.
+            const size_t h = report.residualHistory.size();
+            if (h >= 2 && residual <= 1e3 * settings_.residualTolerance * scale && residual > 0.5 * report.residualHistory[h - 2]) {
                 converged = true;
                 break;
             }

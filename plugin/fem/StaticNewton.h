@@ -7,7 +7,12 @@
 // until Pi(x + alpha dx) <= Pi(x) - 1e-4 alpha r.dx, at most 10 times; an element made undefined
 // by a trial step gives Pi = +inf and is backed off). Converged when ||r||_2 <= residualTolerance *
 // max(||f_ext||_2, ||f_int(x_0)||_2, 1 mN) or when a full Newton step is below correctionTolerance
-// (||dx||_inf, mm: the residual is then at round-off level). With loadSteps = S the load is applied as f_ext * s/S, s = 1..S.
+// (||dx||_inf, mm: the residual is then at round-off level), or when the residual is within 1e3
+// times the tolerance and an iteration no longer halves it (the round-off floor of large meshes). With loadSteps = S the load is applied as f_ext * s/S, s = 1..S.
+//
+// Where the exact tangent is not positive definite, the iteration uses the force fields' positive
+// approximation (addPositiveStiffness: SOFA's R K0 R^T for corotational elements) and converges
+// more slowly; getPositiveTangentFactorizations() counts those.
 //
 // The solver object is a workspace: it keeps the sparse pattern, the CHOLMOD analysis and the
 // last factor of K, which the constraint solver reuses for compliance solves (Eq. 4-5).
@@ -52,6 +57,8 @@ public:
     // The factor of the last K assembled (by solve or factorAt).
     CholmodSolver& updFactor() { return solver_; }
     SparseAssembler& updMatrix() { return K_; }
+    // Factorizations that fell back to the positive tangent approximation (the exact one was indefinite).
+    int getPositiveTangentFactorizations() const { return positiveTangentFactorizations_; }
     const SoftBodyModel& getModel() const { return model_; }
 
 private:
@@ -64,6 +71,7 @@ private:
     SparseAssembler K_;
     CholmodSolver solver_;
     Eigen::VectorXd r_, dx_, trial_;
+    int positiveTangentFactorizations_ = 0;
 };
 
 // "||r|| = 1.2e-3 mN" style list of a residual history, for messages.

@@ -35,6 +35,13 @@ public:
         return newton_.updFactor();
     }
     void correct(Eigen::VectorXd& x, Eigen::VectorXd&, const Eigen::VectorXd& dx) const override { x += dx; }
+    bool calcResidual(const Eigen::VectorXd& x, const Eigen::VectorXd& load, Eigen::VectorXd& r) const override {
+        const fem::SoftBodyModel& model = newton_.getModel();
+        model.calcInternalForce(x, r);
+        r += load;
+        model.zeroFixed(r);
+        return true;
+    }
 
 private:
     static fem::NewtonSettings settingsOf(const StaticSolver& s) {

@@ -21,6 +21,11 @@ public:
     virtual fem::CholmodSolver& updOperatorFactor(const Eigen::VectorXd& x) = 0;
     // Applies a correction dx found in constraint space.
     virtual void correct(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& dx) const = 0;
+    // Quasi-static steppers: the equilibrium residual r = load + f_int(x) (fixed DOFs zeroed), for
+    // the constraint solver's Newton iterations on the coupled problem. Dynamic ones return false.
+    virtual bool calcResidual(const Eigen::VectorXd& /*x*/, const Eigen::VectorXd& /*load*/, Eigen::VectorXd& /*r*/) const {
+        return false;
+    }
 };
 
 }  // namespace soro

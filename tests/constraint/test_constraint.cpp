@@ -1,7 +1,6 @@
 // The constraint pipeline on a cantilever with a cable: W_aa and W_ea against finite differences,
 // displacement targets, slack cables, force limits, Eq. 7-8.
-#include "../core/SceneTestUtil.h"
-#include "../softbody/SoftTestUtil.h"
+#include "CableBeam.h"
 
 #include "constraint/ConstraintSolver.h"
 #include "softbody/MechanicalObject.h"
@@ -13,46 +12,6 @@ using namespace soro;
 using namespace soro::test;
 
 namespace {
-
-// A 100 x 10 x 10 mm cantilever clamped at x = 0 with two cables along its top and one side,
-// each from a pull point behind the clamp through a via point to an anchor at the tip, and an
-// effector at the tip centre.
-std::string cableBeam(const std::string& method, const std::string& north, const std::string& east,
-                      const std::string& solver = "<StaticSolver/>") {
-    static const std::filesystem::path mesh = [] {
-        auto dir = freshDirectory("cable-beam-mesh");
-        writeBoxVtk((dir / "beam.vtk").string(), fem::Vec3(100, 10, 10), 10, 2, 2);
-        return dir / "beam.vtk";
-    }();
-    return R"(<Node name="root" gravity="0 0 0" dt="0.01">
-    <Node name="Beam">
-        <MeshLoader name="loader" filename=")" + mesh.string() + R"("/>
-        <MeshTopology name="topology" src="@loader"/>
-        <MechanicalObject name="dofs" src="@loader"/>
-        <TetrahedronFEMForceField method=")" + method + R"(" youngModulus="150" poissonRatio="0.45"/>
-        <UniformMass totalMass="0.01"/>
-        <BoxROI name="clamp" box="-1 -1 -1 0.001 11 11"/>
-        <FixedConstraint indices="@clamp.indices"/>
-        )" + solver + R"(
-        <ConstraintSolver name="constraints"/>
-        <Node name="North">
-            <MechanicalObject name="points" position="50 5 9  99 5 9"/>
-            <CableConstraint name="north" pullPoint="-10 5 9" )" + north + R"(/>
-            <BarycentricMapping/>
-        </Node>
-        <Node name="East">
-            <MechanicalObject name="points" position="50 9 5  99 9 5"/>
-            <CableConstraint name="east" pullPoint="-10 9 5" )" + east + R"(/>
-            <BarycentricMapping/>
-        </Node>
-        <Node name="Tip">
-            <MechanicalObject name="points" position="100 5 5"/>
-            <PositionEffector name="tip" effectorGoal="100 5 20"/>
-            <BarycentricMapping/>
-        </Node>
-    </Node>
-</Node>)";
-}
 
 struct Result {
     ConstraintSpace space;
@@ -160,12 +119,10 @@ TEST(Constraint, DynamicSolverUsesTheSameFlow) {
 }
 
 TEST(Constraint, Eq7And8PredictOneSample) {
-    // Within one run: converge at 10 mN, then change the tension by dlambda for one sample and
-    // compare the measured change of delta_e and delta_a over that sample with W_ea dlambda and
-    // W_aa dlambda (W of the sample before). delta_e is linear in x, so Eq. 7 holds to round-off
-    // over one sample; delta_a (the cable length) is not, and its error must vanish to first
-    // order: halving dlambda halves it. (The converged equilibrium after the change differs
-    // further by the cable's geometric stiffness, which W leaves out, as SoftRobots does.)
+    // Within one run: converge at 10 mN, then change the tension by dlambda for one sample (the
+    // quasi-static sample ends at the new exact equilibrium) and compare the measured change of
+    // delta_e and delta_a with W_ea dlambda and W_aa dlambda, W from the sample before (Eq. 7-8).
+    // The discrete-time model's error must vanish to first order: halving dlambda halves it.
     std::vector<double> errorsE, errorsA;
     for (double step : {2.0, 1.0, 0.5, 0.25}) {
         auto scene = Scene::loadText(cableBeam("large", force(10), force(10)), "eq7.xml");
@@ -190,6 +147,8 @@ TEST(Constraint, Eq7And8PredictOneSample) {
         std::printf("Eq. 7/8: dlambda %.2f mN: relative error of W_ea dlambda %.3e, of W_aa dlambda %.3e\n", step,
                     errorsE.back(), errorsA.back());
     }
-    for (size_t i = 0; i < errorsE.size(); ++i) EXPECT_LT(errorsE[i], 1e-9);
-    for (size_t i = 1; i < errorsA.size(); ++i) EXPECT_NEAR(errorsA[i] / errorsA[i - 1], 0.5, 0.05);
+    for (size_t i = 1; i < errorsA.size(); ++i) {
+        EXPECT_NEAR(errorsE[i] / errorsE[i - 1], 0.5, 0.05);
+        EXPECT_NEAR(errorsA[i] / errorsA[i - 1], 0.5, 0.05);
+    }
 }
