@@ -7,8 +7,10 @@
 //   A dx = R,  A = M/h^2 + D/h + K = (1/h^2 + alpha/h) M + (1 + beta/h) K.
 // newtonIterations = 1 is the classic linearized implicit Euler (SOFA's EulerImplicitSolver); more
 // iterations converge the step (stopping early when ||R|| <= residualTolerance * max(||f_ext||, 1 mN)).
-// Undamped (alpha = beta = 0), a converged step never increases the total energy
-// 1/2 v.M v + W(x) - f_ext.x (backward Euler is dissipative). Fixed DOFs keep x and have v = 0.
+// Undamped (alpha = beta = 0), a converged step does not increase the total energy
+// 1/2 v.M v + W(x) - f_ext.x when W is convex along the step (always for the linear model; not
+// guaranteed for corotational or hyperelastic ones: docs/validation.md has the exact identity).
+// Fixed DOFs keep x and have v = 0.
 #include "fem/CholmodSolver.h"
 #include "fem/SoftBodyModel.h"
 #include "fem/StaticNewton.h"

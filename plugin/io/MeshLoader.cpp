@@ -30,12 +30,15 @@ std::string MeshLoader::getResolvedPath() const {
 
 void MeshLoader::init(Scene& scene) {
     mesh::VolumeMesh mesh;
+    mesh::ValidationReport report;
     try {
         mesh = mesh::readMesh(getResolvedPath());
-        mesh::validateMesh(mesh, getResolvedPath(), reorient.get());
+        report = mesh::validateMesh(mesh, getResolvedPath(), reorient.get());
     } catch (const mesh::MeshError& e) {
         fail(filename, e.what());
     }
+    if (report.reoriented > 0)
+        scene.addNote(getLocation(), describe() + ": reoriented " + std::to_string(report.reoriented) + " inverted tetrahedra");
     mesh::transformPoints(mesh.points, scale.get() * scale3d.get(), rotation.get(), translation.get());
     if (mesh.droppedCells > 0)
         scene.addNote(getLocation(), describe() + ": kept " + std::to_string(mesh.tetrahedra.size()) + " tetrahedra and " +

@@ -10,9 +10,19 @@ namespace {
 void addPerNode(const std::vector<double>& nodeMass, Eigen::VectorXd& m) {
     for (size_t i = 0; i < nodeMass.size(); ++i) m.segment<3>(3 * i).array() += nodeMass[i];
 }
+
+// One mass per soft body: the first mass component of the node owns it.
+void requireOnlyMass(const Component& mass) {
+    for (const auto& c : mass.getNode()->getComponents()) {
+        if (c.get() == &mass) return;
+        if (dynamic_cast<const SoftMass*>(c.get()))
+            mass.fail("the node already has a mass; give one mass component per soft body (the first is " + c->describe() + ")");
+    }
+}
 }  // namespace
 
 void UniformMass::init(Scene& scene) {
+    requireOnlyMass(*this);
     int n = findNodeMechanicalObject(*this, scene).getNodeCount();
     if (totalMass.isSet() == vertexMass.isSet()) fail("give exactly one of totalMass and vertexMass");
     nodeMass_ = totalMass.isSet() ? fem::calcUniformTotalMass(n, totalMass.get()) : fem::calcUniformVertexMass(n, vertexMass.get());
@@ -21,6 +31,7 @@ void UniformMass::init(Scene& scene) {
 void UniformMass::addLumpedMass(Eigen::VectorXd& m) const { addPerNode(nodeMass_, m); }
 
 void MeshMatrixMass::init(Scene& scene) {
+    requireOnlyMass(*this);
     MechanicalObject& body = findNodeMechanicalObject(*this, scene);
     const MeshSource* mesh = findNodeMesh(*this, scene);
     if (!mesh || mesh->getTetrahedra().empty()) fail("needs tetrahedra: add a MeshTopology (or a mesh loader) to its node");

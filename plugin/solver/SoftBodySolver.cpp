@@ -36,7 +36,6 @@ void SoftBodySolver::init(Scene& scene) {
             model_.forceFields.push_back(&field);
         }
         if (auto* mass = dynamic_cast<const SoftMass*>(&part)) {
-            if (hasMass) part.fail("the node already has a mass; give one mass component per soft body");
             mass->addLumpedMass(lumped);
             model_.consistentMass = mass->getConsistentMass();
             hasMass = true;

@@ -148,10 +148,8 @@ TEST(SoftBodyDiagnostics, TwoMassesInOneNode) {
                      "MeshMatrixMass 'mass2': the node already has a mass; give one mass component per soft body");
 }
 
-// Two masses should be an error even when the node has no solver (nothing may be silently
-// ignored). Disabled: the check lives only in SoftBodySolver::init, so without a solver the scene
-// loads (reported; enable once the masses check it themselves).
-TEST(SoftBodyDiagnostics, DISABLED_TwoMassesInOneNodeWithoutSolver) {
+// Two masses are an error even when the node has no solver (nothing may be silently ignored).
+TEST(SoftBodyDiagnostics, TwoMassesInOneNodeWithoutSolver) {
     std::string first = R"(        <UniformMass name="mass" totalMass="0.01"/>)";
     std::string second = R"(        <MeshMatrixMass name="mass2" massDensity="1e-6"/>)";
     expectSceneError(softScene({kFem, first, second}), 8, col(second, "<MeshMatrixMass"), "MeshMatrixMass 'mass2': ");
