@@ -2,7 +2,9 @@
 
 #include "constraint/BarycentricMapping.h"
 #include "constraint/CableConstraint.h"
+#include "constraint/ConstraintMonitor.h"
 #include "constraint/ConstraintSolver.h"
+#include "constraint/JacobianAnalysis.h"
 #include "constraint/PositionEffector.h"
 
 namespace soro {
@@ -14,6 +16,8 @@ void registerConstraintComponents(Registry& r) {
     r.add<CableActuator>("CableActuator", "A cable driven by a controller, with the same limits");
     r.add<PositionEffector>("PositionEffector", "Observed points with goals (delta_e, Eq. 4)");
     r.add<ConstraintSolver>("ConstraintSolver", "Free motion, W_aa and W_ea, the actuation solve and the correction at every sample");
+    r.add<JacobianAnalysis>("JacobianAnalysis", "The Jacobian J = W_ea W_aa^+ (Eq. 12), its singular values and rank at every sample; warns when near-singular");
+    r.add<ConstraintMonitor>("ConstraintMonitor", "Writes W_ea, W_aa, J, tensions, shortenings and effector positions as JSON Lines");
 }
 
 }  // namespace soro
