@@ -1,4 +1,5 @@
 target_sources(soro PRIVATE
+  GridMesh.cpp
   MeshLoader.cpp
   VTKExporter.cpp
   WriteState.cpp
