@@ -43,6 +43,9 @@ public:
     void init(Scene& scene) override;
     const ConstraintPoints& getPoints() const { return points_; }
     double getRestLength() const { return restLength_; }  // L0, mm
+    // calcLength, addRow and calcGeometricStiffness throw std::runtime_error "CableConstraint
+    // 'north': zero-length cable segment: points 0 and 1 of MechanicalObject 'points' coincide (at
+    // ...)" when two consecutive cable points, or the pull point and the first one, coincide at x.
     // L(x), delta_a(x) = L0 - L(x) for body positions x (3n).
     double calcLength(const Eigen::VectorXd& x) const;
     // row (1 x 3n) += H = -dL/dx at x.
@@ -56,7 +59,15 @@ public:
     virtual ActuatorCommand getInitialCommand() const = 0;
 
 private:
+    struct Segment {
+        bool fromPullPoint;  // the segment pull point -> first point
+        std::string text;    // "points 1 and 2 of MechanicalObject 'points' coincide (at 50 5 9 mm)"
+    };
     void cablePoints(const Eigen::VectorXd& x, std::vector<Vec3>& out) const;
+    // The shortest segment of the cable through the points p, described in scene terms.
+    Segment findShortestSegment(const std::vector<Vec3>& p) const;
+    // Throws the runtime error of a zero-length segment among the points p.
+    [[noreturn]] void throwZeroLengthSegment(const std::vector<Vec3>& p) const;
 
     ConstraintPoints points_;
     std::vector<int> selected_;

@@ -1,6 +1,7 @@
 #include "constraint/ConstraintPoints.h"
 
 #include "constraint/BarycentricMapping.h"
+#include "constraint/ConstraintSolver.h"
 #include "core/Scene.h"
 #include "softbody/MechanicalObject.h"
 
@@ -54,8 +55,24 @@ std::vector<int> selectPoints(const Component& user, const Attr<std::vector<int>
     for (int i : indices.get())
         if (i >= n)
             user.fail(indices, "index " + std::to_string(i) + " is out of range (" + points.getPointsObject().describe() + " has " +
-                                   std::to_string(n) + " points)");
+                                   std::to_string(n) + (n == 1 ? " point)" : " points)"));
     return indices.get();
+}
+
+void requireOneConstraintSolver(const Component& user) {
+    // The ConstraintSolvers of the user's node and its ancestors (each collects its node and below).
+    std::vector<const ConstraintSolver*> solvers;
+    for (const Node* node = user.getNode(); node; node = node->getParent())
+        for (const auto& c : node->getComponents())
+            if (auto* solver = dynamic_cast<const ConstraintSolver*>(c.get())) solvers.push_back(solver);
+    if (solvers.empty())
+        user.fail("no ConstraintSolver in its node or above (" + user.getNode()->getPath() +
+                  "): nothing would act on it; add one next to the soft body's StaticSolver or EulerImplicitSolver");
+    if (solvers.size() > 1) {
+        std::string list;
+        for (const ConstraintSolver* s : solvers) list += (list.empty() ? "" : ", ") + s->describe() + " in " + s->getNode()->getPath();
+        user.fail("is under several ConstraintSolvers (" + list + "); keep one per soft body");
+    }
 }
 
 }  // namespace soro

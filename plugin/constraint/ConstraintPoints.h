@@ -36,4 +36,9 @@ private:
 // list means all points, in order.
 std::vector<int> selectPoints(const Component& user, const Attr<std::vector<int>>& indices, const ConstraintPoints& points);
 
+// Checks that exactly one ConstraintSolver is in `user`'s node or above: the one that will act
+// on this cable or effector. Throws SceneError at `user` when there is none (nothing would act on
+// it) or several (each would drive the body).
+void requireOneConstraintSolver(const Component& user);
+
 }  // namespace soro

@@ -5,6 +5,7 @@
 namespace soro {
 
 void PositionEffector::init(Scene& scene) {
+    requireOneConstraintSolver(*this);
     points_ = ConstraintPoints::find(*this, scene);
     selected_ = selectPoints(*this, indices, points_);
     if (effectorGoal.get().size() != selected_.size())

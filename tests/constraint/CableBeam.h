@@ -6,6 +6,9 @@
 #include "../core/SceneTestUtil.h"
 #include "../softbody/SoftTestUtil.h"
 
+#include <unistd.h>
+
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -21,9 +24,15 @@ struct BeamCable {
 // (e.g. a JacobianAnalysis).
 inline std::string cableBeamScene(const std::string& method, const std::vector<BeamCable>& cables,
                                   const std::string& solver = "<StaticSolver/>", const std::string& extra = "") {
+    // Every test runs in its own process (ctest -j), several may write the mesh at once: each
+    // writes its own copy and renames it into place (atomic), so a reader never sees it missing
+    // or half written.
     static const std::filesystem::path mesh = [] {
-        auto dir = freshDirectory("cable-beam-mesh");
-        writeBoxVtk((dir / "beam.vtk").string(), fem::Vec3(100, 10, 10), 10, 2, 2);
+        const auto dir = std::filesystem::path(SORO_BINARY_DIR) / "test-output" / "cable-beam-mesh";
+        std::filesystem::create_directories(dir);
+        const auto copy = dir / ("beam.vtk." + std::to_string(::getpid()));
+        writeBoxVtk(copy.string(), fem::Vec3(100, 10, 10), 10, 2, 2);
+        std::filesystem::rename(copy, dir / "beam.vtk");
         return dir / "beam.vtk";
     }();
     std::string xml = R"(<Node name="root" gravity="0 0 0" dt="0.01">
