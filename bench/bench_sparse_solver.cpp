@@ -11,6 +11,7 @@
 #include "fem/CholmodSolver.h"
 #include "fem/SparseAssembler.h"
 
+#include <Eigen/SparseCholesky>
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -135,6 +136,22 @@ void benchRefactor(benchmark::State& state, LazyProblem& lazy) {
         benchmark::Counter(p.solver.getFactorFlops() * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
 }
 
+// A second method for the same factorization: Eigen's simplicial LL^T (AMD, pattern analysed once).
+void benchRefactorEigen(benchmark::State& state, LazyProblem& lazy) {
+    Problem& p = lazy.get();
+    p.assemble();
+    Eigen::SparseMatrix<double> A = p.A.getUpperView();
+    Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Upper> llt;
+    llt.analyzePattern(A);
+    for (auto _ : state) {
+        llt.factorize(A);
+        if (llt.info() != Eigen::Success) state.SkipWithError("Eigen SimplicialLLT: not positive definite");
+    }
+    setCommonCounters(state, p);
+    state.counters["nnz_L"] = static_cast<double>(llt.matrixL().nestedExpression().nonZeros());
+    state.SetLabel("Eigen SimplicialLLT (AMD), " + std::string(kStiffnessSource));
+}
+
 void benchSolve1(benchmark::State& state, LazyProblem& lazy) {
     Problem& p = lazy.get();
     for (auto _ : state) {
@@ -185,7 +202,7 @@ void benchStaticStep(benchmark::State& state, LazyProblem& lazy) {
 
 void registerProblem(const std::string& name, std::shared_ptr<LazyProblem> lazy) {
     using Bench = void (*)(benchmark::State&, LazyProblem&);
-    const std::pair<const char*, Bench> benches[] = {{"Assemble", benchAssemble},   {"Refactor", benchRefactor},
+    const std::pair<const char*, Bench> benches[] = {{"Assemble", benchAssemble},   {"Refactor", benchRefactor}, {"RefactorEigen", benchRefactorEigen},
                                                      {"Solve1", benchSolve1},       {"Solve4", benchSolve4},
                                                      {"StaticStep", benchStaticStep}};
     for (const auto& [what, fn] : benches)

@@ -2,18 +2,24 @@
 //   soro run SCENE [--duration T | --samples N] [--output DIR] [--set PATH=VALUE ...] [--quiet]
 //   soro check SCENE
 //   soro components [NAME] [--format text|markdown]
+//   soro bench constraint SCENE [--samples N] [--set PATH=VALUE ...]   (per-phase cost of a sample)
 // Exit codes: 0 success, 2 scene or usage error, 1 runtime failure.
+#include "constraint/ConstraintSolver.h"
 #include "core/ComponentDocs.h"
 #include "core/Scene.h"
 #include "core/Version.h"
+#include "softbody/MechanicalObject.h"
 #include "solver/Simulation.h"
+#include "solver/SoftBodySolver.h"
 
 #include <CLI/CLI.hpp>
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -113,6 +119,105 @@ int runCommand(const CommonOptions& common, std::optional<double> duration, std:
     return 0;
 }
 
+// Mean, median, 95th percentile and largest of a list of figures.
+struct Figures {
+    double mean = 0, median = 0, p95 = 0, max = 0;
+};
+Figures summarize(std::vector<double> values) {
+    Figures f;
+    if (values.empty()) return f;
+    std::sort(values.begin(), values.end());
+    for (double v : values) f.mean += v;
+    f.mean /= static_cast<double>(values.size());
+    f.median = values[values.size() / 2];
+    f.p95 = values[std::min(values.size() - 1, static_cast<size_t>(0.95 * static_cast<double>(values.size())))];
+    f.max = values.back();
+    return f;
+}
+
+// soro bench constraint: runs the scene and prints the wall time of each phase of its
+// ConstraintSolver's samples (ConstraintSpace::Timing), the factorizations, and with
+// checkCompliance the difference of W_ea from the exact one.
+int benchConstraintCommand(const CommonOptions& common, long samples, const std::string& perSample) {
+    std::unique_ptr<soro::Scene> scene = soro::Scene::loadFile(common.scene, makeSceneOptions(common));
+    std::vector<const soro::ConstraintSolver*> solvers;
+    for (soro::Component* c : scene->getComponents())
+        if (auto* s = dynamic_cast<const soro::ConstraintSolver*>(c)) solvers.push_back(s);
+    if (solvers.size() != 1) {
+        std::cerr << "soro: error: " << common.scene << ": bench constraint needs exactly one ConstraintSolver, found "
+                  << solvers.size() << "\n";
+        return 2;
+    }
+    const soro::ConstraintSolver& solver = *solvers.front();
+    soro::Simulation simulation(*scene);
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> csv(nullptr, std::fclose);
+    if (!perSample.empty()) {
+        csv.reset(std::fopen(perSample.c_str(), "w"));
+        if (!csv) {
+            std::cerr << "soro: error: cannot write " << perSample << "\n";
+            return 2;
+        }
+        std::fprintf(csv.get(), "sample,time,free_motion_ms,rows_ms,factorization_ms,compliance_ms,actuation_ms,total_ms,refactored,W_ea_error\n");
+    }
+    std::vector<double> freeMotion, rows, factorization, compliance, actuation, total, errors;
+    long refactored = 0;
+    soro::RunOptions options;
+    options.samples = samples;
+    options.outputDirectory = (std::filesystem::temp_directory_path() / "soro-bench").string();
+    options.stopRequested = &gStopRequested;
+    options.progress = [&](const soro::SampleInfo& s, long) {
+        if (s.index == 0) return;
+        auto* task = dynamic_cast<const soro::ConstraintSolverTask*>(simulation.findTask(solver));
+        if (!task) return;
+        const soro::ConstraintSpace& space = task->getConstraintSpace();
+        freeMotion.push_back(space.timing.freeMotion);
+        rows.push_back(space.timing.rows);
+        factorization.push_back(space.timing.factorization);
+        compliance.push_back(space.timing.compliance);
+        actuation.push_back(space.timing.actuation);
+        total.push_back(space.timing.total);
+        if (space.refactored) ++refactored;
+        if (!std::isnan(space.complianceError)) errors.push_back(space.complianceError);
+        if (csv)
+            std::fprintf(csv.get(), "%ld,%.9g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%.6g\n", s.index, s.time, space.timing.freeMotion,
+                         space.timing.rows, space.timing.factorization, space.timing.compliance, space.timing.actuation,
+                         space.timing.total, space.refactored ? 1 : 0, space.complianceError);
+    };
+    std::signal(SIGINT, requestStop);
+    soro::RunSummary summary;
+    try {
+        summary = simulation.run(options);
+    } catch (const std::exception& e) {
+        std::cerr << "soro: error: " << e.what() << "\n";
+        return 1;
+    }
+    const long n = static_cast<long>(total.size());
+    const auto& body = solver.getSolver().getBody();
+    std::printf("%s: %ld samples (dt %.6g s), %zu nodes, %zu actuators, %zu effectors; %s, refactorEvery=%d, "
+                "refactorDisplacement=%.6g mm\n",
+                common.scene.c_str(), n, scene->getSamplePeriod(), static_cast<size_t>(body.getRestPositions().size() / 3),
+                solver.getActuators().size(), solver.getEffectors().size(), solver.getSolver().describe().c_str(),
+                solver.refactorEvery.get(), solver.refactorDisplacement.get());
+    std::printf("%-34s %9s %9s %9s %9s\n", "phase (ms per sample)", "mean", "median", "p95", "max");
+    const std::pair<const char*, const std::vector<double>*> phases[] = {
+        {"free motion (forces + step solve)", &freeMotion}, {"rows H_a, H_e", &rows},
+        {"assembly + factorization of A", &factorization}, {"Y = A^-1 H_a^T, W_aa, W_ea", &compliance},
+        {"actuation QP + correction", &actuation},         {"whole sample", &total}};
+    for (const auto& [name, values] : phases) {
+        Figures f = summarize(*values);
+        std::printf("%-34s %9.3f %9.3f %9.3f %9.3f\n", name, f.mean, f.median, f.p95, f.max);
+    }
+    Figures whole = summarize(total);
+    std::printf("factorizations: %ld of %ld samples; %.0f samples/s from the mean (run wall time %.3f s)\n", refactored, n,
+                whole.mean > 0 ? 1e3 / whole.mean : 0.0, summary.wallSeconds);
+    if (!errors.empty()) {
+        Figures e = summarize(errors);
+        std::printf("W_ea relative difference from the exact W_ea (checkCompliance): max %.3e, mean %.3e, over %zu samples\n",
+                    e.max, e.mean, errors.size());
+    }
+    return summary.stopped ? 1 : 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -148,6 +253,16 @@ int main(int argc, char** argv) {
     components->add_option("--format", format, "text or markdown")->check(CLI::IsMember({"text", "markdown"}));
     components->add_option("--plugin-path", common.pluginPaths, "unused; plugins are listed by scenes that load them");
 
+    CLI::App* bench = app.add_subcommand("bench", "Benchmarks of scenes");
+    bench->require_subcommand(1);
+    CLI::App* benchConstraint =
+        bench->add_subcommand("constraint", "Cost of each phase of the ConstraintSolver's samples (ms), run on a scene");
+    addCommon(benchConstraint);
+    long benchSamples = 200;
+    benchConstraint->add_option("--samples", benchSamples, "Samples to run (default 200)")->check(CLI::PositiveNumber);
+    std::string benchPerSample;
+    benchConstraint->add_option("--per-sample", benchPerSample, "Also write every sample's figures to this CSV file");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -167,6 +282,7 @@ int main(int argc, char** argv) {
             std::printf("%s: ok (%zu components)\n", common.scene.c_str(), scene->getComponents().size());
             return 0;
         }
+        if (*benchConstraint) return benchConstraintCommand(common, benchSamples, benchPerSample);
         if (*components) {
             soro::Registry registry;
             soro::registerBuiltinComponents(registry);

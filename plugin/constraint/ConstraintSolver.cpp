@@ -6,12 +6,16 @@
 #include "core/Scene.h"
 #include "fem/BoxQP.h"
 #include "softbody/MechanicalObject.h"
+#include "solver/EulerImplicitSolver.h"
 #include "solver/SoftBodySolver.h"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+
 #include <ostream>
 
 namespace soro {
@@ -37,6 +41,19 @@ void ConstraintSolver::init(Scene& scene) {
             solver_ = s;
         }
     if (!solver_) fail("needs a StaticSolver or EulerImplicitSolver in its node (" + getNode()->getPath() + ")");
+    if (refactorEvery.get() == 1) {
+        if (refactorDisplacement.get() > 0) fail(refactorDisplacement, "has no effect unless refactorEvery > 1");
+        if (checkCompliance.get()) fail(checkCompliance, "has no effect unless refactorEvery > 1");
+    } else {
+        const auto* euler = dynamic_cast<const EulerImplicitSolver*>(solver_);
+        if (!euler)
+            fail(refactorEvery, "factor reuse needs an EulerImplicitSolver in the node; " + solver_->describe() +
+                                    " is quasi-static (its Newton iterations refactor at every iteration)");
+        if (euler->newtonIterations.get() != 1 || euler->substeps.get() != 1)
+            fail(refactorEvery, "factor reuse needs one linearized implicit step per sample, but " + euler->describe() +
+                                    " has newtonIterations=" + std::to_string(euler->newtonIterations.get()) +
+                                    " and substeps=" + std::to_string(euler->substeps.get()));
+    }
 
     // Actuators and effectors of this node and below, on this body.
     std::vector<Component*> components;
@@ -58,6 +75,8 @@ void ConstraintSolver::init(Scene& scene) {
     }
     if (actuators_.empty() && effectors_.empty())
         fail("found no CableConstraint, CableActuator or PositionEffector in " + getNode()->getPath() + " or below");
+    if (checkCompliance.get() && (effectors_.empty() || actuators_.empty()))
+        fail(checkCompliance, "compares W_ea: needs at least one actuator and one PositionEffector");
 }
 
 void ConstraintSolver::addToSystem(SystemBuilder& builder) {
@@ -78,6 +97,20 @@ ConstraintState& ConstraintSolver::updState(SimTK::State& state) const { return 
 
 namespace {
 
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
+
+// Adds the wall time of its scope to a counter (ms).
+class PhaseTimer {
+public:
+    explicit PhaseTimer(double& counter) : counter_(counter), start_(Clock::now()) {}
+    ~PhaseTimer() { counter_ += msSince(start_); }
+
+private:
+    double& counter_;
+    Clock::time_point start_;
+};
+
 class Task : public ConstraintSolverTask {
 public:
     Task(const ConstraintSolver& component, double dt)
@@ -86,6 +119,7 @@ public:
         space_.actuators = component.getActuators();
         space_.effectors = component.getEffectors();
         for (const PositionEffector* e : component.getEffectors()) effectorRows_ += e->getRowCount();
+        if (component.checkCompliance.get()) checkStepper_ = component.getSolver().makeStepper(dt);
     }
     Phase getPhase() const override { return Phase::Solve; }
     const ConstraintSpace& getConstraintSpace() const override { return space_; }
@@ -101,23 +135,73 @@ public:
         Eigen::VectorXd lambda = lambdaPrev;
         space_.saturated.assign(m, false);
         space_.newtonIterations = 0;
+        space_.timing = {};
+        space_.refactored = false;
+        space_.complianceError = std::numeric_limits<double>::quiet_NaN();
+        sampleIndex_ = sample.index;
+        const Clock::time_point start = Clock::now();
+        double checkMs = 0;
 
         Eigen::VectorXd r;
         if (sample.index == 0) {
             // The initial sample: the constraint space at rest, no motion.
             linearize(x, nullptr);
+            if (stepper_->canReuseFactor()) {
+                // That factor is A(x_0), the operator of the first step.
+                xRefactored_ = x;
+                samplesOnFactor_ = 0;
+                space_.refactored = true;
+            }
         } else if (stepper_->calcResidual(x, component_.getSolver().getExternalForce(), r)) {
             // Quasi-static: Newton on the coupled problem f_ext + f(x) + H(x)^T lambda = 0 with the
             // actuator conditions; its first iteration is the free motion of design.md with the
             // tensions held, each one solves the box QP on the linearization (Eq. 4-5, 9).
             solveCoupled(x, lambda, constraints.deltaA, sample);
+        } else if (stepper_->canReuseFactor()) {
+            // Dynamic, one linearized implicit step with the tensions held on the factor held
+            // (refreshed at x_k when refactorEvery / refactorDisplacement say so), then the
+            // correction with that same A (Eq. 9).
+            Eigen::VectorXd load = component_.getSolver().getExternalForce();
+            if (m > 0) load += calcActuatorRows(x).transpose() * lambdaPrev;
+            const Eigen::VectorXd xStart = x;
+            if (needsRefactor(x)) {
+                PhaseTimer timer(space_.timing.factorization);
+                stepper_->refactorAt(x);
+                xRefactored_ = x;
+                samplesOnFactor_ = 0;
+                space_.refactored = true;
+            }
+            ++samplesOnFactor_;
+            {
+                PhaseTimer timer(space_.timing.freeMotion);
+                stepper_->stepWithHeldFactor(x, v, load);
+            }
+            // Exact mode: Y by a multi-column solve; reuse: from the held compliance (same W).
+            Eigen::MatrixXd Y;
+            if (component_.refactorEvery.get() == 1) Y = linearize(x, nullptr);
+            else linearizeWithHeldCompliance(x);
+            if (checkStepper_) {
+                const Clock::time_point checkStart = Clock::now();
+                space_.complianceError = calcComplianceError(xStart, x);
+                checkMs = msSince(checkStart);
+            }
+            if (m > 0) {
+                PhaseTimer timer(space_.timing.actuation);
+                lambda = solveTensions(lambdaPrev, constraints.deltaA);
+                const Eigen::VectorXd dLambda = lambda - lambdaPrev;
+                stepper_->correct(x, v, Y.size() ? Eigen::VectorXd(Y * dLambda) : held_.applyY(held_.HaS, dLambda));
+            }
         } else {
             // Dynamic: one implicit step with the tensions held, then the correction in A (Eq. 9).
             Eigen::VectorXd load = component_.getSolver().getExternalForce();
             if (m > 0) load += calcActuatorRows(x).transpose() * lambdaPrev;
-            stepper_->freeMotion(x, v, load);
+            {
+                PhaseTimer timer(space_.timing.freeMotion);
+                stepper_->freeMotion(x, v, load);
+            }
             Eigen::MatrixXd Y = linearize(x, nullptr);
             if (m > 0) {
+                PhaseTimer timer(space_.timing.actuation);
                 lambda = solveTensions(lambdaPrev, constraints.deltaA);
                 stepper_->correct(x, v, Y * (lambda - lambdaPrev));
             }
@@ -144,21 +228,107 @@ public:
         constraints.lambda = lambda;
         constraints.deltaA = space_.deltaA;
         updateMappedPoints(state, x);
+        space_.timing.total = msSince(start) - checkMs;
     }
 
 private:
+    // Factor reuse: refactor before this sample's step?
+    bool needsRefactor(const Eigen::VectorXd& x) const {
+        if (xRefactored_.size() != x.size() || samplesOnFactor_ >= component_.refactorEvery.get()) return true;
+        const double limit = component_.refactorDisplacement.get();
+        if (limit <= 0) return false;
+        const Eigen::VectorXd u = x - xRefactored_;
+        double largest = 0;
+        for (Eigen::Index i = 0; i + 2 < u.size(); i += 3) largest = std::max(largest, u.segment<3>(i).squaredNorm());
+        return largest > limit * limit;
+    }
+
+    // Factor reuse: the compliance of the held factor on the DOFs S that the rows touch (fixed by
+    // the mappings), made once per factorization with one |S|-column solve:
+    //   Z = A^-1 E_S (3n x |S|),  C = (A^-1)_SS = Z_S,
+    // so that with the rows of any later sample W = H_S C H_S^T equals H A^-1 H^T with that
+    // factor, and Y dlambda = Z (H_a,S^T dlambda): no solve per sample beyond the step's own.
+    struct HeldCompliance {
+        std::vector<Eigen::Index> dofs;  // S
+        std::vector<bool> inS;           // 3n
+        Eigen::MatrixXd Z, C;
+        Eigen::MatrixXd HaS, HeS;        // this sample's rows on S
+        bool covers(const Eigen::MatrixXd& H) const {
+            for (Eigen::Index j = 0; j < H.cols(); ++j)
+                if (!inS[static_cast<size_t>(j)] && H.col(j).cwiseAbs().maxCoeff() > 0) return false;
+            return true;
+        }
+        Eigen::MatrixXd gather(const Eigen::MatrixXd& H) const {
+            Eigen::MatrixXd out(H.rows(), static_cast<Eigen::Index>(dofs.size()));
+            for (size_t k = 0; k < dofs.size(); ++k) out.col(static_cast<Eigen::Index>(k)) = H.col(dofs[k]);
+            return out;
+        }
+        Eigen::VectorXd applyY(const Eigen::MatrixXd& HS, const Eigen::VectorXd& dLambda) const { return Z * (HS.transpose() * dLambda); }
+    };
+
+    void linearizeWithHeldCompliance(const Eigen::VectorXd& x) {
+        Eigen::MatrixXd Ha, He;
+        {
+            PhaseTimer timer(space_.timing.rows);
+            Ha = calcActuatorRows(x);
+            He = calcEffectorRows(x);
+        }
+        PhaseTimer timer(space_.timing.compliance);
+        if (space_.refactored || held_.Z.size() == 0 || !held_.covers(Ha) || !held_.covers(He)) {
+            held_.inS.assign(static_cast<size_t>(x.size()), false);
+            held_.dofs.clear();
+            for (Eigen::Index j = 0; j < x.size(); ++j)
+                if ((Ha.rows() && Ha.col(j).cwiseAbs().maxCoeff() > 0) || (He.rows() && He.col(j).cwiseAbs().maxCoeff() > 0)) {
+                    held_.inS[static_cast<size_t>(j)] = true;
+                    held_.dofs.push_back(j);
+                }
+            const auto s = static_cast<Eigen::Index>(held_.dofs.size());
+            Eigen::MatrixXd E = Eigen::MatrixXd::Zero(x.size(), s);
+            for (Eigen::Index k = 0; k < s; ++k) E(held_.dofs[static_cast<size_t>(k)], k) = 1.0;
+            held_.Z = s > 0 ? stepper_->updOperatorFactor(x).solve(E) : E;
+            held_.C.resize(s, s);
+            for (Eigen::Index k = 0; k < s; ++k) held_.C.row(k) = held_.Z.row(held_.dofs[static_cast<size_t>(k)]);
+        }
+        held_.HaS = held_.gather(Ha);
+        held_.HeS = held_.gather(He);
+        const Eigen::MatrixXd CHaT = held_.C * held_.HaS.transpose();
+        space_.Waa = held_.HaS * CHaT;
+        space_.Wea = held_.HeS * CHaT;
+        space_.deltaAFree = calcShortening(x);
+        space_.deltaEFree = calcEffectorValues(x);
+    }
+
+    // checkCompliance: ||W_ea - W_ea,exact|| / ||W_ea,exact|| (Frobenius), the exact W_ea with the
+    // operator of this sample's step, A(x_k), and the rows at x_free.
+    double calcComplianceError(const Eigen::VectorXd& xStart, const Eigen::VectorXd& xFree) {
+        fem::CholmodSolver& exact = checkStepper_->updOperatorFactor(xStart);
+        const Eigen::MatrixXd Y = exact.solve(Eigen::MatrixXd(calcActuatorRows(xFree).transpose()));
+        const Eigen::MatrixXd W = calcEffectorRows(xFree) * Y;
+        return (space_.Wea - W).norm() / W.norm();
+    }
+
     // Rows, operator factor and compliance at x (Eq. 4-5): Y = A^-1 H_a^T (returned), W_aa, W_ea,
     // and delta_free = delta(x) + H z where z = A^-1 r is the Newton correction of a residual r
     // (none: z = 0). All right-hand sides in one multi-column solve.
     Eigen::MatrixXd linearize(const Eigen::VectorXd& x, const Eigen::VectorXd* residual, Eigen::VectorXd* z = nullptr,
                               const Eigen::VectorXd* tensions = nullptr) {
         const int m = static_cast<int>(commands_.size());
-        Eigen::MatrixXd Ha = calcActuatorRows(x), He = calcEffectorRows(x);
-        fem::CholmodSolver& factor = stepper_->updOperatorFactor(x);
+        Eigen::MatrixXd Ha, He, J, G;
+        {
+            PhaseTimer timer(space_.timing.rows);
+            Ha = calcActuatorRows(x);
+            He = calcEffectorRows(x);
+            if (tensions) calcGeometricStiffness(x, *tensions, J, G);
+        }
+        fem::CholmodSolver* factorPointer;
+        {
+            PhaseTimer timer(space_.timing.factorization);
+            factorPointer = &stepper_->updOperatorFactor(x);
+        }
+        fem::CholmodSolver& factor = *factorPointer;
+        PhaseTimer timer(space_.timing.compliance);
         // The cables' geometric stiffness J^T G J (quasi-static Newton), applied by Woodbury:
         // (K + J^T G J)^-1 B = K^-1 B - K^-1 J^T (I + G J K^-1 J^T)^-1 G J K^-1 B.
-        Eigen::MatrixXd J, G;
-        if (tensions) calcGeometricStiffness(x, *tensions, J, G);
         const Eigen::Index p = J.rows();
         Eigen::MatrixXd rhs(x.size(), m + (residual ? 1 : 0) + p);
         rhs.leftCols(m) = Ha.transpose();
@@ -209,11 +379,18 @@ private:
         std::vector<double> history;
         Eigen::VectorXd r, z;
         for (int iteration = 1; iteration <= component_.newtonIterations.get(); ++iteration) {
-            Eigen::VectorXd load = fext;
-            if (m > 0) load += calcActuatorRows(x).transpose() * lambda;
-            stepper_->calcResidual(x, load, r);
+            {
+                PhaseTimer timer(space_.timing.freeMotion);
+                Eigen::VectorXd load = fext;
+                if (m > 0) load += calcActuatorRows(x).transpose() * lambda;
+                stepper_->calcResidual(x, load, r);
+            }
             Eigen::MatrixXd Y = linearize(x, &r, &z, &lambda);
-            Eigen::VectorXd lambdaNew = m > 0 ? solveTensions(lambda, deltaAPrev) : lambda;
+            Eigen::VectorXd lambdaNew = lambda;
+            if (m > 0) {
+                PhaseTimer timer(space_.timing.actuation);
+                lambdaNew = solveTensions(lambda, deltaAPrev);
+            }
             Eigen::VectorXd dx = z + Y * (lambdaNew - lambda);
             x += dx;
             lambda = lambdaNew;
@@ -285,6 +462,7 @@ private:
                 lo[i] = hi[i] = clamped;
             }
         }
+        requireIndependentTargets(lo, hi);
         fem::BoxQPOptions options;
         options.maxIterations = component_.maxIterations.get();
         options.initialGuess = lambdaPrev;
@@ -306,6 +484,32 @@ private:
         return result.lambda;
     }
 
+    // Displacement targets need W_aa nonsingular on the cables they drive (tension free between
+    // its bounds): linearly dependent rows, e.g. two cables along the same path, leave their
+    // tensions undetermined.
+    void requireIndependentTargets(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) const {
+        std::vector<int> driven;
+        for (int i = 0; i < static_cast<int>(commands_.size()); ++i)
+            if (commands_[i].kind == ActuatorCommand::Kind::Displacement && lo[i] < hi[i]) driven.push_back(i);
+        if (driven.empty()) return;
+        const auto t = static_cast<Eigen::Index>(driven.size());
+        Eigen::MatrixXd block(t, t);
+        for (Eigen::Index r = 0; r < t; ++r)
+            for (Eigen::Index c = 0; c < t; ++c) block(r, c) = space_.Waa(driven[r], driven[c]);
+        const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(block);
+        const Eigen::VectorXd values = eigen.eigenvalues();  // ascending
+        const double largest = values.cwiseAbs().maxCoeff();
+        if (values[0] > 1e-10 * largest) return;
+        std::string names;
+        const Eigen::VectorXd mode = eigen.eigenvectors().col(0);
+        for (Eigen::Index r = 0; r < t; ++r)
+            if (std::abs(mode[r]) > 0.1) names += (names.empty() ? "" : ", ") + component_.getActuators()[driven[r]]->describe();
+        throw std::runtime_error(component_.describe() + ": W_aa is singular at sample " + std::to_string(sampleIndex_) +
+                                 " (smallest eigenvalue " + formatValue(values[0]) + ", largest " + formatValue(largest) +
+                                 " mm/mN): the rows of " + names +
+                                 " are linearly dependent (for example two cables along the same path), so their tensions are undetermined");
+    }
+
     void updateMappedPoints(SimTK::State& state, const Eigen::VectorXd& x) const {
         for (const CableBase* a : component_.getActuators()) updatePoints(state, a->getPoints(), x);
         for (const PositionEffector* e : component_.getEffectors()) updatePoints(state, e->getPoints(), x);
@@ -320,6 +524,11 @@ private:
 
     const ConstraintSolver& component_;
     std::unique_ptr<SoftBodyStepper> stepper_;
+    std::unique_ptr<SoftBodyStepper> checkStepper_;  // checkCompliance: exact factors at every sample
+    Eigen::VectorXd xRefactored_;                    // factor reuse: where the held factor was made
+    int samplesOnFactor_ = 0;                        // steps taken with it
+    HeldCompliance held_;                            // and its compliance on the rows' DOFs
+    long sampleIndex_ = 0;
     std::vector<ActuatorCommand> commands_;
     ConstraintSpace space_;
     int effectorRows_ = 0;

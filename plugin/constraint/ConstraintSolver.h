@@ -12,10 +12,15 @@
 //   5. correction x = x_free + Y (lambda - lambda_k) (Eq. 9); for dynamics v += dx / h.
 // Quasi-static bodies repeat 1-5 as Newton iterations on the coupled problem
 // f_ext + f(x) + H(x)^T lambda = 0 with the actuator conditions until the correction is below
-// `tolerance`, so each sample ends at the exact nonlinear equilibrium. Dynamic bodies take one
-// linearized implicit step (as SOFA does). W excludes the cables' geometric stiffness
-// (lambda d2L/dx2), as SoftRobots' does. lambda is kept in the Simbody State (so a copied State
-// restores it). Results: ConstraintSpace.
+// `tolerance`, so each sample ends at the exact nonlinear equilibrium; their W includes the
+// cables' geometric stiffness (lambda d2L/dx2, by Woodbury). Dynamic bodies take one linearized
+// implicit step (as SOFA does) and their W excludes it, as SoftRobots' does. lambda is kept in the
+// Simbody State (so a copied State restores it). Results: ConstraintSpace.
+// Factor reuse (fast mode, dynamic bodies with one linearized step per sample): with
+// refactorEvery = k > 1 the operator A is factored at most every k samples (and whenever a node
+// moved more than refactorDisplacement since the last factorization); in between, the free motion
+// and Y = A^-1 H_a^T use the factor held, so W is that of A at the last refresh with the rows of
+// the current sample (the paper's assumption: W constant between samples).
 // Actuators and effectors are found in this node and the nodes below it.
 #include "constraint/ConstraintSpace.h"
 #include "core/Component.h"
@@ -42,6 +47,17 @@ public:
                             Check().atLeast(1)};
     Attr<int> newtonIterations{this, "newtonIterations", 50, "", "Quasi-static bodies: most Newton iterations per sample on the coupled problem",
                                Check().atLeast(1)};
+    Attr<int> refactorEvery{this, "refactorEvery", 1, "",
+                            "Dynamic bodies: factor the operator A at most every this many samples (1: every sample, exact); "
+                            "in between the free motion and W use the last factor",
+                            Check().atLeast(1)};
+    Attr<double> refactorDisplacement{this, "refactorDisplacement", 0.0, "mm",
+                                      "With refactorEvery > 1: refactor as well when a node moved more than this since the "
+                                      "last factorization (0: no such test)",
+                                      Check().nonNegative()};
+    Attr<bool> checkCompliance{this, "checkCompliance", false, "",
+                               "With refactorEvery > 1: compute the exact W_ea as well at every sample (one more factorization, "
+                               "not counted in the timings) and report the relative difference (ConstraintSpace::complianceError)"};
     Attr<double> tolerance{this, "tolerance", 1e-8, "mm", "Quasi-static bodies: converged when a Newton correction moves no node more than this",
                            Check().positive()};
 

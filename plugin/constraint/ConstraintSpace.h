@@ -17,6 +17,8 @@
 
 #include <Eigen/Core>
 
+#include <limits>
+
 namespace soro {
 
 class PositionEffector;
@@ -34,6 +36,16 @@ struct ConstraintSpace {
     std::vector<bool> saturated;       // an actuator held at a force or displacement limit
     int newtonIterations = 0;          // quasi-static: Newton iterations of the coupled problem at this sample
     int solverIterations = 0;          // of the actuation QP (last solve)
+    // Wall time of this sample by phase (ms): free motion (forces and the step's solve; for
+    // steppers that cannot reuse factors, the whole implicit step with its own factorization),
+    // constraint rows, assembly + factorization of the operator, the multi-column solve of
+    // Y = A^-1 H_a^T with W_aa and W_ea, the actuation QP with the correction, and the whole sample.
+    struct Timing {
+        double freeMotion = 0, rows = 0, factorization = 0, compliance = 0, actuation = 0, total = 0;
+    } timing;
+    bool refactored = false;           // the operator was factored at this sample
+    // checkCompliance: ||W_ea - W_ea,exact||_F / ||W_ea,exact||_F at this sample (NaN if not checked)
+    double complianceError = std::numeric_limits<double>::quiet_NaN();
     double solverResidual = 0;         // its KKT residual (mm)
 };
 

@@ -34,13 +34,6 @@ std::vector<std::string> split(const std::string& text, char separator) {
     return parts;
 }
 
-std::vector<std::string> siblingNames(const Node& node) {
-    std::vector<std::string> names;
-    for (const auto& c : node.getComponents()) names.push_back(c->getName());
-    for (const auto& n : node.getChildren()) names.push_back(n->getName());
-    return names;
-}
-
 // Walks node names of a relative or absolute path; the last segment is not consumed.
 const Node* walkNodes(const Node& from, const std::vector<std::string>& segments, std::string& error) {
     const Node* node = &from;

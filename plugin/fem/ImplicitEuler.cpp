@@ -52,6 +52,23 @@ void ImplicitEuler::factorAt(const Eigen::VectorXd& x, double h) {
     }
 }
 
+void ImplicitEuler::stepWithHeldFactor(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& externalForce,
+                                       double h) {
+    if (!solver_.isFactored()) throw std::logic_error("ImplicitEuler::stepWithHeldFactor: nothing factored yet");
+    Eigen::VectorXd R = externalForce, f;
+    try {
+        model_.calcInternalForce(x, f);
+    } catch (const InvertedElementError& e) {
+        throw NewtonError(std::string("implicit Euler: ") + e.what(), {});
+    }
+    R += f + applyMass(v) / h;
+    model_.zeroFixed(R);
+    const Eigen::VectorXd dx = solver_.solve(R);
+    v = dx / h;
+    model_.zeroFixed(v);
+    x += dx;
+}
+
 void ImplicitEuler::step(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& externalForce, double h) {
     const double alpha = settings_.rayleighMass, beta = settings_.rayleighStiffness;
     const double massFactor = 1.0 / (h * h) + alpha / h;

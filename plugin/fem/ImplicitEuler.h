@@ -37,6 +37,12 @@ public:
     double calcTotalEnergy(const Eigen::VectorXd& x, const Eigen::VectorXd& v, const Eigen::VectorXd& externalForce) const;
     // Factor A = (1/h^2 + alpha/h) M + (1 + beta/h) K(x) (for compliance at a given configuration).
     void factorAt(const Eigen::VectorXd& x, double h);
+    // One linearized step with the factor held now (factorAt or an earlier step), which may be of
+    // A at an earlier configuration (factor reuse): x += dx, v = dx / h with
+    //   A_held dx = R(x_n) = f_ext + f_int(x_n) + M v_n / h.
+    // With the factor of A(x_n) this is the step of newtonIterations = 1. Throws NewtonError if an
+    // element is undefined at x_n, std::logic_error if nothing was factored.
+    void stepWithHeldFactor(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& externalForce, double h);
     // The factor of the last A (by step or factorAt).
     CholmodSolver& updFactor() { return solver_; }
     SparseAssembler& updMatrix() { return A_; }

@@ -85,6 +85,22 @@ public:
         stepFactorIsCurrent_ = false;
         return euler_.updFactor();
     }
+    bool canReuseFactor() const override { return solver_.substeps.get() == 1 && solver_.newtonIterations.get() == 1; }
+    void refactorAt(const Eigen::VectorXd& x) override {
+        try {
+            euler_.factorAt(x, h_);
+        } catch (const fem::NewtonError& e) {
+            throw std::runtime_error(solver_.describe() + ": " + e.what());
+        }
+    }
+    void stepWithHeldFactor(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& load) override {
+        try {
+            euler_.stepWithHeldFactor(x, v, load, h_);
+        } catch (const fem::NewtonError& e) {
+            throw std::runtime_error(solver_.describe() + ": " + e.what() + "; the last good state is kept");
+        }
+        stepFactorIsCurrent_ = true;
+    }
     void correct(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& dx) const override {
         x += dx;
         v += dx / h_;

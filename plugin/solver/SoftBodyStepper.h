@@ -9,6 +9,8 @@
 
 #include <Eigen/Core>
 
+#include <stdexcept>
+
 namespace soro {
 
 class SoftBodyStepper {
@@ -21,6 +23,15 @@ public:
     virtual fem::CholmodSolver& updOperatorFactor(const Eigen::VectorXd& x) = 0;
     // Applies a correction dx found in constraint space.
     virtual void correct(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& dx) const = 0;
+    // Factor reuse (ConstraintSolver refactorEvery > 1), for steppers whose sample is one
+    // linearized implicit step: refactorAt(x) factors the operator at x; stepWithHeldFactor takes
+    // that step with the factor held (of the last refactorAt, possibly samples ago), after which
+    // updOperatorFactor returns that same factor. Others return false and do not implement them.
+    virtual bool canReuseFactor() const { return false; }
+    virtual void refactorAt(const Eigen::VectorXd& /*x*/) { throw std::logic_error("this soft-body stepper cannot reuse factors"); }
+    virtual void stepWithHeldFactor(Eigen::VectorXd& /*x*/, Eigen::VectorXd& /*v*/, const Eigen::VectorXd& /*load*/) {
+        throw std::logic_error("this soft-body stepper cannot reuse factors");
+    }
     // Quasi-static steppers: the equilibrium residual r = load + f_int(x) (fixed DOFs zeroed), for
     // the constraint solver's Newton iterations on the coupled problem. Dynamic ones return false.
     virtual bool calcResidual(const Eigen::VectorXd& /*x*/, const Eigen::VectorXd& /*load*/, Eigen::VectorXd& /*r*/) const {

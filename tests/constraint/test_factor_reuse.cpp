@@ -1,0 +1,181 @@
+// The ConstraintSolver's fast mode (factor reuse, refactorEvery > 1) on the cable beam of
+// CableBeam.h, dynamic: the step with a held factor against the soft-body solver's own linearized
+// implicit step, the held compliance (W from (A^-1)_SS) against the exact W at the samples where
+// the factor is fresh, the refactorization schedule, configuration errors, and a singular W_aa.
+#include "CableBeam.h"
+
+#include "constraint/ConstraintSolver.h"
+#include "softbody/MechanicalObject.h"
+#include "solver/Simulation.h"
+
+using namespace soro;
+using namespace soro::test;
+
+namespace {
+
+const std::string kSolver = "<EulerImplicitSolver rayleighStiffness=\"0.05\" rayleighMass=\"0.1\"/>";
+
+std::string replaced(std::string xml, const std::string& from, const std::string& to) {
+    const size_t at = xml.find(from);
+    EXPECT_NE(at, std::string::npos) << "not in the scene: " << from;
+    if (at != std::string::npos) xml.replace(at, from.size(), to);
+    return xml;
+}
+
+// The beam under gravity (so it moves), with the given ConstraintSolver attributes.
+std::string fallingBeam(const std::vector<BeamCable>& cables, const std::string& solverAttributes) {
+    std::string xml = cableBeamScene("large", cables, kSolver);
+    xml = replaced(xml, "gravity=\"0 0 0\"", "gravity=\"0 0 -9810\"");
+    return replaced(xml, "<ConstraintSolver name=\"constraints\"/>", "<ConstraintSolver name=\"constraints\" " + solverAttributes + "/>");
+}
+
+const std::vector<BeamCable> kTwoCables = {{"North", "north", "50 5 9  99 5 9", "-10 5 9", "value=\"0.3\" maxDispVariation=\"0.05\""},
+                                           {"East", "east", "50 9 5  99 9 5", "-10 9 5", "value=\"0\" minForce=\"-1e9\""}};
+
+struct SampleRecord {
+    long index;
+    bool refactored;
+    double complianceError;
+    Eigen::MatrixXd Wea;
+};
+
+struct Recorded {
+    std::vector<SampleRecord> samples;
+    Eigen::VectorXd x;
+};
+
+Recorded run(const std::string& xml, long samples, bool withConstraints = true) {
+    auto scene = Scene::loadText(xml, "reuse.xml");
+    Simulation simulation(*scene);
+    Recorded out;
+    RunOptions options;
+    options.samples = samples;
+    options.outputDirectory = freshDirectory("factor-reuse-run").string();
+    const Component* solver = withConstraints ? scene->findComponent("Beam/constraints") : nullptr;
+    options.progress = [&](const SampleInfo& s, long) {
+        if (!solver) return;
+        auto* task = dynamic_cast<ConstraintSolverTask*>(simulation.findTask(*solver));
+        const ConstraintSpace& space = task->getConstraintSpace();
+        out.samples.push_back({s.index, space.refactored, space.complianceError, space.Wea});
+    };
+    simulation.run(options);
+    auto* body = dynamic_cast<MechanicalObject*>(scene->findComponent("Beam/dofs"));
+    out.x = body->getState(simulation.getState()).x;
+    return out;
+}
+
+}  // namespace
+
+TEST(FactorReuse, FreshFactorStepEqualsTheSolversLinearizedStep) {
+    // Reference: the same falling beam without a ConstraintSolver, stepped by EulerImplicitSolver
+    // itself (assemble, factor and solve in one linearized step). With refactorEvery = 1 the
+    // ConstraintSolver factors A(x_k) and steps with it: the same scheme, another code path.
+    std::string withSolver = fallingBeam({}, "");
+    std::string alone = cableBeamScene("large", {}, kSolver);
+    alone = replaced(alone, "gravity=\"0 0 0\"", "gravity=\"0 0 -9810\"");
+    alone = replaced(alone, "<ConstraintSolver name=\"constraints\"/>", "");
+    alone = alone.substr(0, alone.find("        <Node name=\"Tip\">")) + "    </Node>\n</Node>";
+    const Recorded a = run(withSolver, 30), b = run(alone, 30, false);
+    const double motion = (b.x - run(alone, 0, false).x).lpNorm<Eigen::Infinity>();
+    ASSERT_GT(motion, 0.1);  // mm: the beam falls
+    EXPECT_LE((a.x - b.x).lpNorm<Eigen::Infinity>(), 1e-9 * motion);
+}
+
+TEST(FactorReuse, HeldComplianceIsExactWhereTheFactorIsFresh) {
+    // W from the held compliance (A^-1)_SS against W from a new factorization of A(x_k) at every
+    // sample (checkCompliance): equal to round-off where the factor was just made, different in
+    // between (the beam moved; how much is bounded by refreshing: next test).
+    const Recorded r = run(fallingBeam(kTwoCables, "refactorEvery=\"4\" checkCompliance=\"true\""), 24);
+    int fresh = 0, held = 0;
+    for (const SampleRecord& s : r.samples) {
+        if (s.index == 0) continue;
+        ASSERT_FALSE(std::isnan(s.complianceError)) << "sample " << s.index;
+        // Sample 1 steps from x_0 with the factor of A(x_0) made at sample 0: fresh too.
+        if (s.refactored || s.index == 1) {
+            ++fresh;
+            EXPECT_LE(s.complianceError, 1e-12) << "sample " << s.index;
+        } else {
+            ++held;
+            EXPECT_GT(s.complianceError, 1e-12) << "sample " << s.index;
+        }
+    }
+    EXPECT_GT(fresh, 3);
+    EXPECT_GT(held, 10);
+}
+
+TEST(FactorReuse, RefactorizationSchedule) {
+    // A factor serves refactorEvery steps: made at sample 0 (A(x_0) serves samples 1-4), then at
+    // samples 5, 9, 13, ...
+    const Recorded r = run(fallingBeam(kTwoCables, "refactorEvery=\"4\""), 20);
+    for (const SampleRecord& s : r.samples) {
+        const bool expected = s.index == 0 || (s.index >= 5 && (s.index - 1) % 4 == 0);
+        EXPECT_EQ(s.refactored, expected) << "sample " << s.index;
+    }
+}
+
+TEST(FactorReuse, DisplacementCriterionRefreshesOnMotionAndBoundsTheError) {
+    // With a refactorEvery too large to matter, only motion triggers a refactorization: a small
+    // refactorDisplacement refactors more often and keeps W_ea closer to the exact one.
+    auto maxError = [](const Recorded& r, int& refactorizations) {
+        double worst = 0;
+        refactorizations = 0;
+        for (const SampleRecord& s : r.samples) {
+            if (s.index == 0) continue;
+            refactorizations += s.refactored;
+            worst = std::max(worst, s.complianceError);
+        }
+        return worst;
+    };
+    int coarse = 0, fine = 0;
+    const double coarseError = maxError(run(fallingBeam(kTwoCables, "refactorEvery=\"1000\" checkCompliance=\"true\""), 30), coarse);
+    const double fineError = maxError(
+        run(fallingBeam(kTwoCables, "refactorEvery=\"1000\" refactorDisplacement=\"0.2\" checkCompliance=\"true\""), 30), fine);
+    EXPECT_EQ(coarse, 0);
+    EXPECT_GT(fine, 1);
+    EXPECT_LT(fineError, 0.5 * coarseError);
+}
+
+TEST(FactorReuse, ConfigurationErrorsNameTheAttribute) {
+    auto expectError = [](const std::string& xml, const std::string& attribute, const std::string& fragment) {
+        try {
+            Scene::loadText(xml, "reuse-bad.xml");
+            ADD_FAILURE() << "expected an error about " << attribute;
+        } catch (const SceneError& e) {
+            const std::string what = e.what();
+            EXPECT_EQ(what.rfind("reuse-bad.xml:", 0), 0u) << what;
+            EXPECT_NE(what.find(attribute), std::string::npos) << what;
+            EXPECT_NE(what.find(fragment), std::string::npos) << what;
+        }
+    };
+    // Quasi-static bodies cannot reuse factors.
+    std::string statics = cableBeam("large", "value=\"0.3\"", "value=\"0\" minForce=\"-1e9\"");
+    expectError(replaced(statics, "<ConstraintSolver name=\"constraints\"/>", "<ConstraintSolver name=\"constraints\" refactorEvery=\"5\"/>"),
+                "refactorEvery", "quasi-static");
+    // Nor a step with several Newton iterations.
+    std::string newton = replaced(fallingBeam(kTwoCables, "refactorEvery=\"5\""), "<EulerImplicitSolver ", "<EulerImplicitSolver newtonIterations=\"3\" ");
+    expectError(newton, "refactorEvery", "newtonIterations=3");
+    // Options of factor reuse without factor reuse are refused, not ignored.
+    expectError(fallingBeam(kTwoCables, "checkCompliance=\"true\""), "checkCompliance", "refactorEvery > 1");
+    expectError(fallingBeam(kTwoCables, "refactorDisplacement=\"1\""), "refactorDisplacement", "refactorEvery > 1");
+}
+
+TEST(FactorReuse, SingularActuatorCompliance) {
+    // Two displacement-driven cables along the same path: W_aa is singular, their tensions are
+    // undetermined. A runtime error names the sample and both cables.
+    const std::string xml = cableBeamScene("small", {{"North", "north", "50 5 9  99 5 9", "-10 5 9", "value=\"0.2\""},
+                                                     {"Twin", "twin", "50 5 9  99 5 9", "-10 5 9", "value=\"0.1\""}});
+    auto scene = Scene::loadText(xml, "twins.xml");
+    Simulation simulation(*scene);
+    RunOptions options;
+    options.samples = 3;
+    options.outputDirectory = freshDirectory("factor-reuse-twins").string();
+    try {
+        simulation.run(options);
+        ADD_FAILURE() << "expected a singular W_aa";
+    } catch (const std::exception& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("W_aa is singular at sample 1"), std::string::npos) << what;
+        EXPECT_NE(what.find("'north'"), std::string::npos) << what;
+        EXPECT_NE(what.find("'twin'"), std::string::npos) << what;
+    }
+}
