@@ -5,38 +5,45 @@
 //   gmsh -3 -format msh22 diamond.geo -o diamond.msh
 // Every parameter below can be overridden on the command line (-setnumber name value).
 //
-// Shape: a solid base block on the axis (fixed in the scenes), four legs (north +y, west -x,
+// Shape: a solid base column on the axis (clamped in the scenes), four legs (north +y, west -x,
 // south -y, east +x) and a top hub. Each leg is two straight, tapered beams of rectangular section
 // joined at a chamfered knee: a lower beam from the base out and up to the knee, an upper beam
-// from the knee in and up to the hub, a vertical cylinder on the axis that holds the effector point.
-// In every vertical plane through two opposite legs the robot outlines a diamond (rhombus). Adjacent
-// faces never meet at a grazing angle or within a few mm (slivers): keep it so when changing the
-// parameters (e.g. the hub must reach below the crossing of the upper beams).
+// from the knee in and up to the hub, a vertical cylinder on the axis that holds the effector point
+// (0, 0, 125). In every vertical plane through two opposite legs the robot outlines a diamond.
+//
+// The cables (in the scenes, not in the mesh) run from the knee centres (0, +-kneeR, kneeZ),
+// (+-kneeR, 0, kneeZ) down to pull points near the bottom of the base column, well below the
+// lower beams: their tension bends the lower beam down instead of pushing along it (a cable along
+// the lower beam buckles it, and pulls the knee in, which tips the top away from the pulled leg).
+// That is why the column is tall and the lower beams leave it high up.
+//
+// Mesh quality: adjacent faces must not meet at grazing angles or within a few mm (Gmsh then makes
+// slivers). The checks below stop the script when a parameter set breaks one of those rules.
 
 SetFactory("OpenCASCADE");
 
 // ---- parameters (mm) ---------------------------------------------------------------------------
-// base block (on the axis, clamped in the scenes)
+// base column (on the axis, clamped in the scenes)
 If (!Exists(baseHalf))       baseHalf       = 15;  EndIf // half width in x and y
-If (!Exists(baseBottom))     baseBottom     = -30; EndIf // bottom face z
-If (!Exists(baseTop))        baseTop        = 15;  EndIf // top face z
+If (!Exists(baseBottom))     baseBottom     = -40; EndIf // bottom face z
+If (!Exists(baseTop))        baseTop        = 45;  EndIf // top face z
 // legs (the leg angles follow from the three centre-line points: root, knee, top)
-If (!Exists(rootZ))          rootZ          = 8;   EndIf // lower beam centre line starts at (0, 0, rootZ)
+If (!Exists(rootZ))          rootZ          = 20;  EndIf // lower beam centre line starts at (0, 0, rootZ)
 If (!Exists(kneeR))          kneeR          = 90;  EndIf // knee centre: distance from the axis
 If (!Exists(kneeZ))          kneeZ          = 45;  EndIf // knee centre: height
 If (!Exists(topZ))           topZ           = 118; EndIf // upper beam centre line ends at (0, 0, topZ)
-If (!Exists(legWidth))       legWidth       = 24;  EndIf // beam width (horizontal, across the leg)
-If (!Exists(lowerRootThick)) lowerRootThick = 40;  EndIf // lower beam thickness at the root
-If (!Exists(lowerThick))     lowerThick     = 28;  EndIf // lower beam thickness at the knee
-If (!Exists(upperThick))     upperThick     = 26;  EndIf // upper beam thickness at the knee
+If (!Exists(legWidth))       legWidth       = 20;  EndIf // beam width (horizontal, across the leg)
+If (!Exists(lowerRootThick)) lowerRootThick = 22;  EndIf // lower beam thickness at the root
+If (!Exists(lowerThick))     lowerThick     = 18;  EndIf // lower beam thickness at the knee
+If (!Exists(upperThick))     upperThick     = 20;  EndIf // upper beam thickness at the knee
 If (!Exists(upperTopThick))  upperTopThick  = 16;  EndIf // upper beam thickness at the top
 If (!Exists(kneeOut))        kneeOut        = 8;   EndIf // outer knee chamfer: distance from the knee centre
 // top hub (vertical cylinder on the axis, holds the effector point (0, 0, 125))
-If (!Exists(hubRadius))      hubRadius      = 18;  EndIf
-If (!Exists(hubBottom))      hubBottom      = 88;  EndIf
+If (!Exists(hubRadius))      hubRadius      = 20;  EndIf
+If (!Exists(hubBottom))      hubBottom      = 81;  EndIf
 If (!Exists(hubTop))         hubTop         = 131; EndIf
 // mesh
-If (!Exists(h))              h              = 7.5; EndIf // target element size (2653 nodes)
+If (!Exists(h))              h              = 6.8; EndIf // target element size (minimum 0.6 h)
 
 // ---- one leg (north, +y): its outline in the yz-plane, extruded across x ----------------------
 // Centre lines (coordinates (y, z)): lower beam R = (0, rootZ) -> knee K = (kneeR, kneeZ), upper
@@ -70,6 +77,31 @@ s = -P4y / e4y; Ey = 0; Ez = P4z + s * e4z;
 s = ((P4y - P2y) * e4z - (P4z - P2z) * e4y) / (e2y * e4z - e2z * e4y);
 Fy = P2y + s * e2y; Fz = P2z + s * e2z;
 s = -P2y / e2y; Gy = 0; Gz = P2z + s * e2z;
+
+// ---- checks: where the legs meet the base and the hub, faces stay apart ------------------------
+// the lower beam's faces where it leaves the base (y = baseHalf), and the upper beam's faces where
+// it enters the hub (y = hubRadius)
+lowAtBase = P1z + (baseHalf - P1y) / e1y * e1z; upAtBase = P2z + (baseHalf - P2y) / e2y * e2z;
+lowAtHub = P4z + (hubRadius - P4y) / e4y * e4z; upAtHub = P3z + (hubRadius - P3y) / e3y * e3z;
+gap = 0.6 * h;  // smallest distance between faces (the smallest element size)
+If (baseTop - upAtBase < gap || lowAtBase - baseBottom < gap)
+  Error("diamond.geo: the lower beam leaves the base face at z = %g..%g: keep it %g mm inside baseBottom..baseTop = %g..%g",
+        lowAtBase, upAtBase, gap, baseBottom, baseTop);
+  Abort;
+EndIf
+If (lowAtHub - hubBottom < gap || hubTop - upAtHub < gap)
+  Error("diamond.geo: the upper beam enters the hub at z = %g..%g: keep it %g mm inside hubBottom..hubTop = %g..%g",
+        lowAtHub, upAtHub, gap, hubBottom, hubTop);
+  Abort;
+EndIf
+// neighbouring legs cross inside the hub at (legWidth/2, legWidth/2): well inside its cylinder;
+// the legs' side faces well inside the base's side faces
+If (hubRadius - legWidth / Sqrt(2) < gap || 2 * baseHalf - legWidth < 2 * gap)
+  Error("diamond.geo: legWidth = %g is too close to 2 baseHalf = %g or to hubRadius Sqrt(2) = %g", legWidth, 2 * baseHalf,
+        hubRadius * Sqrt(2));
+  Abort;
+EndIf
+
 x0 = -legWidth / 2;
 p = newp;
 Point(p)     = {x0, Ay, Az}; Point(p + 1) = {x0, By, Bz}; Point(p + 2) = {x0, Cy, Cz};
