@@ -110,7 +110,7 @@ void setCommonCounters(benchmark::State& state, Problem& p) {
     state.counters["nnz_L"] = p.solver.getFactorNonZeros();
     state.counters["analyze_ms"] = p.analyzeMs;
     state.counters["setup_ms"] = p.setupMs;
-    state.SetLabel(p.solver.getOrderingName() + ", " + kStiffnessSource);
+    state.SetLabel(p.solver.getOrderingName() + " " + p.solver.getFactorKind() + ", " + kStiffnessSource);
 }
 
 double msCounterPerIteration(benchmark::State& state, double totalMs) {

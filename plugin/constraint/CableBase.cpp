@@ -76,7 +76,7 @@ double CableBase::calcLength(const Eigen::VectorXd& x) const {
     }
 }
 
-void CableBase::addRow(const Eigen::VectorXd& x, Eigen::Ref<Eigen::MatrixXd> row) const {
+Eigen::VectorXd CableBase::calcPointRow(const Eigen::VectorXd& x) const {
     std::vector<Vec3> p;
     cablePoints(x, p);
     Eigen::VectorXd onCable(3 * p.size());
@@ -85,6 +85,11 @@ void CableBase::addRow(const Eigen::VectorXd& x, Eigen::Ref<Eigen::MatrixXd> row
     } catch (const std::invalid_argument&) {
         throwZeroLengthSegment(p);
     }
+    return onCable;
+}
+
+void CableBase::addRow(const Eigen::VectorXd& x, Eigen::Ref<Eigen::MatrixXd> row) const {
+    const Eigen::VectorXd onCable = calcPointRow(x);
     // Scatter the cable row onto the whole point set, then map it to the body.
     Eigen::MatrixXd onPoints = Eigen::MatrixXd::Zero(1, 3 * points_.size());
     for (size_t k = 0; k < selected_.size(); ++k) onPoints.block<1, 3>(0, 3 * selected_[k]) += onCable.segment<3>(3 * k).transpose();

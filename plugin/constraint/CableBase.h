@@ -50,6 +50,10 @@ public:
     double calcLength(const Eigen::VectorXd& x) const;
     // row (1 x 3n) += H = -dL/dx at x.
     void addRow(const Eigen::VectorXd& x, Eigen::Ref<Eigen::MatrixXd> row) const;
+    // The same row on the cable's points (3k, point k of getSelectedPoints() at 3k): -dL/dp_k.
+    Eigen::VectorXd calcPointRow(const Eigen::VectorXd& x) const;
+    // The cable's points in its point set, from the pulled end to the anchor.
+    const std::vector<int>& getSelectedPoints() const { return selected_; }
     // The cable's geometric stiffness lambda d2L/dx2 = J^T G J in factored form: J (3k x 3n) maps
     // the body DOFs to the k cable points, G = lambda d2L/dp2 (3k x 3k).
     void calcGeometricStiffness(const Eigen::VectorXd& x, double tension, Eigen::Ref<Eigen::MatrixXd> J,

@@ -177,9 +177,9 @@ public:
                 stepper_->stepWithHeldFactor(x, v, load);
             }
             // Exact mode: Y by a multi-column solve; reuse: from the held compliance (same W).
-            Eigen::MatrixXd Y;
+            Eigen::MatrixXd Y, ha;
             if (component_.refactorEvery.get() == 1) Y = linearize(x, nullptr);
-            else linearizeWithHeldCompliance(x);
+            else ha = linearizeWithPointCompliance(x);
             if (checkStepper_) {
                 const Clock::time_point checkStart = Clock::now();
                 space_.complianceError = calcComplianceError(xStart, x);
@@ -189,7 +189,7 @@ public:
                 PhaseTimer timer(space_.timing.actuation);
                 lambda = solveTensions(lambdaPrev, constraints.deltaA);
                 const Eigen::VectorXd dLambda = lambda - lambdaPrev;
-                stepper_->correct(x, v, Y.size() ? Eigen::VectorXd(Y * dLambda) : held_.applyY(held_.HaS, dLambda));
+                stepper_->correct(x, v, Y.size() ? Eigen::VectorXd(Y * dLambda) : Eigen::VectorXd(held_.Z * (ha.transpose() * dLambda)));
             }
         } else {
             // Dynamic: one implicit step with the tensions held, then the correction in A (Eq. 9).
@@ -243,59 +243,91 @@ private:
         return largest > limit * limit;
     }
 
-    // Factor reuse: the compliance of the held factor on the DOFs S that the rows touch (fixed by
-    // the mappings), made once per factorization with one |S|-column solve:
-    //   Z = A^-1 E_S (3n x |S|),  C = (A^-1)_SS = Z_S,
-    // so that with the rows of any later sample W = H_S C H_S^T equals H A^-1 H^T with that
-    // factor, and Y dlambda = Z (H_a,S^T dlambda): no solve per sample beyond the step's own.
-    struct HeldCompliance {
-        std::vector<Eigen::Index> dofs;  // S
-        std::vector<bool> inS;           // 3n
+    // Factor reuse: the compliance of the held factor on the constraint points. Every row is
+    // h J with h on the points the cables and effectors use (changing with x) and J the fixed
+    // map from the body DOFs to those points (barycentric, or the identity on body nodes), so
+    //   Z = A^-1 J^T (3n x 3P),  C = J Z (3P x 3P),  W = h C h^T,  Y dlambda = Z (h_a^T dlambda)
+    // equal H A^-1 H^T and A^-1 H_a^T dlambda with that factor. Z and C are made once per
+    // factorization (one 3P-column solve); a sample then needs no solve beyond its step's.
+    struct PointCompliance {
+        std::vector<std::pair<const ConstraintPoints*, int>> points;  // P distinct (point set, index)
+        std::vector<std::vector<int>> cableSlots, effectorSlots;      // each one's points -> slots
+        Eigen::MatrixXd Jt;                                           // 3n x 3P
         Eigen::MatrixXd Z, C;
-        Eigen::MatrixXd HaS, HeS;        // this sample's rows on S
-        bool covers(const Eigen::MatrixXd& H) const {
-            for (Eigen::Index j = 0; j < H.cols(); ++j)
-                if (!inS[static_cast<size_t>(j)] && H.col(j).cwiseAbs().maxCoeff() > 0) return false;
-            return true;
-        }
-        Eigen::MatrixXd gather(const Eigen::MatrixXd& H) const {
-            Eigen::MatrixXd out(H.rows(), static_cast<Eigen::Index>(dofs.size()));
-            for (size_t k = 0; k < dofs.size(); ++k) out.col(static_cast<Eigen::Index>(k)) = H.col(dofs[k]);
-            return out;
-        }
-        Eigen::VectorXd applyY(const Eigen::MatrixXd& HS, const Eigen::VectorXd& dLambda) const { return Z * (HS.transpose() * dLambda); }
+        bool valid = false;
     };
 
-    void linearizeWithHeldCompliance(const Eigen::VectorXd& x) {
-        Eigen::MatrixXd Ha, He;
+    int pointSlot(const ConstraintPoints& points, int index) {
+        for (size_t k = 0; k < held_.points.size(); ++k)
+            if (&held_.points[k].first->getPointsObject() == &points.getPointsObject() && held_.points[k].second == index)
+                return static_cast<int>(k);
+        held_.points.push_back({&points, index});
+        return static_cast<int>(held_.points.size()) - 1;
+    }
+
+    void setUpPointCompliance(Eigen::Index dofs) {
+        for (const CableBase* a : component_.getActuators()) {
+            std::vector<int> slots;
+            for (int i : a->getSelectedPoints()) slots.push_back(pointSlot(a->getPoints(), i));
+            held_.cableSlots.push_back(slots);
+        }
+        for (const PositionEffector* e : component_.getEffectors()) {
+            std::vector<int> slots;
+            for (int i : e->getSelectedPoints()) slots.push_back(pointSlot(e->getPoints(), i));
+            held_.effectorSlots.push_back(slots);
+        }
+        const auto P = static_cast<Eigen::Index>(held_.points.size());
+        held_.Jt = Eigen::MatrixXd::Zero(dofs, 3 * P);
+        for (Eigen::Index k = 0; k < P; ++k) {
+            const auto& [points, index] = held_.points[static_cast<size_t>(k)];
+            Eigen::MatrixXd unit = Eigen::MatrixXd::Zero(3, 3 * points->size());
+            unit.middleCols<3>(3 * index).setIdentity();
+            Eigen::MatrixXd rows = Eigen::MatrixXd::Zero(3, dofs);
+            points->addRowsToBody(unit, rows);
+            held_.Jt.middleCols<3>(3 * k) = rows.transpose();
+        }
+    }
+
+    // h_a (m x 3P) and h_e (e x 3P) at x.
+    void calcPointRows(const Eigen::VectorXd& x, Eigen::MatrixXd& ha, Eigen::MatrixXd& he) const {
+        const auto& actuators = component_.getActuators();
+        ha = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(actuators.size()), held_.Jt.cols());
+        for (size_t i = 0; i < actuators.size(); ++i) {
+            const Eigen::VectorXd r = actuators[i]->calcPointRow(x);
+            for (size_t k = 0; k < held_.cableSlots[i].size(); ++k)
+                ha.block<1, 3>(static_cast<Eigen::Index>(i), 3 * held_.cableSlots[i][k]) += r.segment<3>(3 * static_cast<Eigen::Index>(k)).transpose();
+        }
+        he = Eigen::MatrixXd::Zero(effectorRows_, held_.Jt.cols());
+        Eigen::Index row = 0;
+        for (size_t j = 0; j < component_.getEffectors().size(); ++j) {
+            const Eigen::MatrixXd r = component_.getEffectors()[j]->getPointRows();
+            for (size_t k = 0; k < held_.effectorSlots[j].size(); ++k)
+                he.block(row, 3 * held_.effectorSlots[j][k], r.rows(), 3) += r.middleCols<3>(3 * static_cast<Eigen::Index>(k));
+            row += r.rows();
+        }
+    }
+
+    // W_aa, W_ea and delta_free at x_free from the held factor's point compliance; returns h_a.
+    Eigen::MatrixXd linearizeWithPointCompliance(const Eigen::VectorXd& x) {
+        if (held_.Jt.size() == 0) setUpPointCompliance(x.size());
+        Eigen::MatrixXd ha, he;
         {
             PhaseTimer timer(space_.timing.rows);
-            Ha = calcActuatorRows(x);
-            He = calcEffectorRows(x);
+            calcPointRows(x, ha, he);
         }
         PhaseTimer timer(space_.timing.compliance);
-        if (space_.refactored || held_.Z.size() == 0 || !held_.covers(Ha) || !held_.covers(He)) {
-            held_.inS.assign(static_cast<size_t>(x.size()), false);
-            held_.dofs.clear();
-            for (Eigen::Index j = 0; j < x.size(); ++j)
-                if ((Ha.rows() && Ha.col(j).cwiseAbs().maxCoeff() > 0) || (He.rows() && He.col(j).cwiseAbs().maxCoeff() > 0)) {
-                    held_.inS[static_cast<size_t>(j)] = true;
-                    held_.dofs.push_back(j);
-                }
-            const auto s = static_cast<Eigen::Index>(held_.dofs.size());
-            Eigen::MatrixXd E = Eigen::MatrixXd::Zero(x.size(), s);
-            for (Eigen::Index k = 0; k < s; ++k) E(held_.dofs[static_cast<size_t>(k)], k) = 1.0;
-            held_.Z = s > 0 ? stepper_->updOperatorFactor(x).solve(E) : E;
-            held_.C.resize(s, s);
-            for (Eigen::Index k = 0; k < s; ++k) held_.C.row(k) = held_.Z.row(held_.dofs[static_cast<size_t>(k)]);
+        if (space_.refactored || !held_.valid) {
+            held_.Z = stepper_->updOperatorFactor(x).solve(held_.Jt);
+            held_.C = held_.Jt.transpose() * held_.Z;
+            held_.C = 0.5 * (held_.C + held_.C.transpose()).eval();  // symmetric to round-off
+            held_.valid = true;
         }
-        held_.HaS = held_.gather(Ha);
-        held_.HeS = held_.gather(He);
-        const Eigen::MatrixXd CHaT = held_.C * held_.HaS.transpose();
-        space_.Waa = held_.HaS * CHaT;
-        space_.Wea = held_.HeS * CHaT;
+        const Eigen::MatrixXd ChaT = held_.C * ha.transpose();
+        space_.Waa = ha * ChaT;
+        space_.Wea = he * ChaT;
         space_.deltaAFree = calcShortening(x);
         space_.deltaEFree = calcEffectorValues(x);
+        return ha;
     }
 
     // checkCompliance: ||W_ea - W_ea,exact|| / ||W_ea,exact|| (Frobenius), the exact W_ea with the
@@ -527,7 +559,7 @@ private:
     std::unique_ptr<SoftBodyStepper> checkStepper_;  // checkCompliance: exact factors at every sample
     Eigen::VectorXd xRefactored_;                    // factor reuse: where the held factor was made
     int samplesOnFactor_ = 0;                        // steps taken with it
-    HeldCompliance held_;                            // and its compliance on the rows' DOFs
+    PointCompliance held_;                           // and its compliance on the constraint points
     long sampleIndex_ = 0;
     std::vector<ActuatorCommand> commands_;
     ConstraintSpace space_;

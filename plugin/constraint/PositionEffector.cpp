@@ -43,11 +43,19 @@ Eigen::VectorXd PositionEffector::getGoalValues() const {
     return values;
 }
 
-void PositionEffector::addRows(const Eigen::VectorXd&, Eigen::Ref<Eigen::MatrixXd> rows) const {
-    Eigen::MatrixXd onPoints = Eigen::MatrixXd::Zero(getRowCount(), 3 * points_.size());
+Eigen::MatrixXd PositionEffector::getPointRows() const {
+    Eigen::MatrixXd onSelected = Eigen::MatrixXd::Zero(getRowCount(), 3 * static_cast<Eigen::Index>(selected_.size()));
     int row = 0;
-    for (int i : selected_)
-        for (const Vec3& d : usedDirections_) onPoints.block<1, 3>(row++, 3 * i) = d.transpose();
+    for (size_t k = 0; k < selected_.size(); ++k)
+        for (const Vec3& d : usedDirections_) onSelected.block<1, 3>(row++, 3 * static_cast<Eigen::Index>(k)) = d.transpose();
+    return onSelected;
+}
+
+void PositionEffector::addRows(const Eigen::VectorXd&, Eigen::Ref<Eigen::MatrixXd> rows) const {
+    const Eigen::MatrixXd onSelected = getPointRows();
+    Eigen::MatrixXd onPoints = Eigen::MatrixXd::Zero(getRowCount(), 3 * points_.size());
+    for (size_t k = 0; k < selected_.size(); ++k)
+        onPoints.middleCols<3>(3 * selected_[k]) += onSelected.middleCols<3>(3 * static_cast<Eigen::Index>(k));
     points_.addRowsToBody(onPoints, rows);
 }
 

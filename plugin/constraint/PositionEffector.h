@@ -25,6 +25,9 @@ public:
     Eigen::VectorXd getGoalValues() const;
     // rows (getRowCount() x 3n) += H_e at x (constant on the points; the mapping is linear).
     void addRows(const Eigen::VectorXd& x, Eigen::Ref<Eigen::MatrixXd> rows) const;
+    // The same rows on the effector's points (getRowCount() x 3k, point k of getSelectedPoints() at 3k).
+    Eigen::MatrixXd getPointRows() const;
+    const std::vector<int>& getSelectedPoints() const { return selected_; }
     // Measured positions of the points at x (for reports).
     std::vector<Vec3> calcPositions(const Eigen::VectorXd& x) const;
 

@@ -59,7 +59,13 @@ struct CholmodSolver::Impl {
     Impl() {
         cholmod_start(&common);
         common.print = 0;  // failures are reported by exceptions, not printed
-        common.supernodal = CHOLMOD_SUPERNODAL;  // always supernodal LL^T
+        // Supernodal when the factor is dense enough for BLAS-3 to pay (flops / nnz(L) >= 100),
+        // simplicial otherwise: on thin meshes such as the Diamond (60 flops per entry) the
+        // supernodes are narrow and the simplicial code is faster (factor 5.7 against 7.8 ms,
+        // solve 0.15 against 0.24 ms); on the boxes (280+) the supernodal one is 4-11x faster
+        // (docs/solvers.md). CHOLMOD's default switch, 40, picks supernodal for both.
+        common.supernodal = CHOLMOD_AUTO;
+        common.supernodal_switch = 100;
         common.final_ll = 1;
     }
     ~Impl() {
@@ -154,6 +160,11 @@ int CholmodSolver::size() const { return impl_->n; }
 int CholmodSolver::getAnalysisCount() const { return impl_->analyses; }
 double CholmodSolver::getFactorNonZeros() const { return impl_->common.lnz; }
 double CholmodSolver::getFactorFlops() const { return impl_->common.fl; }
+
+std::string CholmodSolver::getFactorKind() const {
+    if (!impl_->L) return "none";
+    return impl_->L->is_super ? "supernodal" : "simplicial";
+}
 
 std::string CholmodSolver::getOrderingName() const {
     if (!impl_->L) return "none";

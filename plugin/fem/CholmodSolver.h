@@ -1,7 +1,8 @@
 #pragma once
 // Sparse Cholesky solver of the numerics layer ("SparseLDLSolver" in scenes): A = L L^T with
-// CHOLMOD's supernodal factorization (BLAS-3 on dense supernodes, OpenBLAS on Debian), ordering
-// chosen by CHOLMOD (AMD, and METIS when AMD's fill is poor).
+// CHOLMOD, supernodal (BLAS-3 on dense supernodes, OpenBLAS on Debian) when the factor is dense
+// enough (flops / nnz(L) >= 100), simplicial otherwise; ordering chosen by CHOLMOD (AMD, and
+// METIS when AMD's fill is poor).
 //
 // A is the symmetric positive definite matrix held by a SparseAssembler (upper triangle, CSC).
 //   factorize(A): symbolic analysis (ordering + supernodes) when A's pattern differs from the
@@ -69,6 +70,8 @@ public:
     int getAnalysisCount() const;  // symbolic analyses done by this instance
     double getFactorNonZeros() const;  // nnz(L)
     double getFactorFlops() const;  // flop count of the last numeric factorization
+    // "supernodal" or "simplicial" (after the first factorize), "none" before.
+    std::string getFactorKind() const;
     std::string getOrderingName() const;  // "AMD", "METIS", "natural", ...
 
 private:

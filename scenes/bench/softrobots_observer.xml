@@ -23,7 +23,7 @@
         <ConstraintSolver name="constraints"/>
         <Node name="North">
             <MechanicalObject name="points" position="0 97 45"/>
-            <CableConstraint name="north" pullPoint="0 10 30" value="20" maxDispVariation="0.02"/>
+            <CableConstraint name="north" pullPoint="0 10 30" value="15" maxDispVariation="0.015"/>
             <BarycentricMapping/>
         </Node>
         <Node name="West">
