@@ -2,8 +2,12 @@
 
 #include <cholmod.h>
 #include <dlfcn.h>
+#include <malloc.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <map>
+#include <mutex>
 
 namespace soro::fem {
 
@@ -42,14 +46,31 @@ cholmod_sparse wrapUpper(const SparseUpperView& A) {
 
 }  // namespace
 
+// glibc returns large freed blocks to the system (mmap above 128 KiB-32 MiB, heap trimming), so
+// the workspaces that CHOLMOD and the step allocate and free at every sample come back as fresh
+// zero-filled pages: measured, the Diamond observer sample took 19 ms instead of 9.5 ms. Raise
+// both thresholds once per process, unless the environment sets them (MALLOC_MMAP_THRESHOLD_,
+// MALLOC_TRIM_THRESHOLD_); freed memory is then kept for reuse.
+static void keepFreedMemory() {
+    static std::once_flag once;
+    std::call_once(once, [] {
+        if (!std::getenv("MALLOC_MMAP_THRESHOLD_")) mallopt(M_MMAP_THRESHOLD, 256 << 20);
+        if (!std::getenv("MALLOC_TRIM_THRESHOLD_")) mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    });
+}
+
 struct CholmodSolver::Impl {
     cholmod_common common;
     cholmod_factor* L = nullptr;
-    // Solve workspaces, reused (CHOLMOD reallocates them when the column count changes).
-    cholmod_dense* B = nullptr;
-    cholmod_dense* X = nullptr;
-    cholmod_dense* Y = nullptr;
-    cholmod_dense* E = nullptr;
+    // Solve workspaces, one set per column count in use (CHOLMOD reallocates them when the
+    // column count changes, and callers alternate, e.g. 1 column for a step, m for compliance).
+    struct Workspace {
+        cholmod_dense* B = nullptr;
+        cholmod_dense* X = nullptr;
+        cholmod_dense* Y = nullptr;
+        cholmod_dense* E = nullptr;
+    };
+    std::map<int, Workspace> workspaces;
     std::shared_ptr<const void> pattern;  // pattern analyzed into L
     std::vector<int> fixedDofs;
     int n = 0;
@@ -57,6 +78,7 @@ struct CholmodSolver::Impl {
     bool factored = false;
 
     Impl() {
+        keepFreedMemory();
         cholmod_start(&common);
         common.print = 0;  // failures are reported by exceptions, not printed
         // Supernodal when the factor is dense enough for BLAS-3 to pay (flops / nnz(L) >= 100),
@@ -74,7 +96,9 @@ struct CholmodSolver::Impl {
         cholmod_finish(&common);
     }
     void freeWorkspace() {
-        for (cholmod_dense** d : {&B, &X, &Y, &E}) cholmod_free_dense(d, &common);
+        for (auto& [columns, w] : workspaces)
+            for (cholmod_dense** d : {&w.B, &w.X, &w.Y, &w.E}) cholmod_free_dense(d, &common);
+        workspaces.clear();
     }
     void check(const char* what) const {
         if (common.status < CHOLMOD_OK)
@@ -133,20 +157,20 @@ void CholmodSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& B, Eigen::Ref
     if (m == 0) return;
 
     // Copy B into CHOLMOD's dense workspace, with zeros on the fixed DOFs (so that X = 0 there).
-    if (!s.B || static_cast<int>(s.B->ncol) != m) {
-        cholmod_free_dense(&s.B, &s.common);
-        s.B = cholmod_allocate_dense(s.n, m, s.n, CHOLMOD_REAL, &s.common);
-        if (!s.B) s.check("cholmod_allocate_dense");
+    Impl::Workspace& w = s.workspaces[m];
+    if (!w.B) {
+        w.B = cholmod_allocate_dense(s.n, m, s.n, CHOLMOD_REAL, &s.common);
+        if (!w.B) s.check("cholmod_allocate_dense");
     }
-    Eigen::Map<Eigen::MatrixXd> Bc(static_cast<double*>(s.B->x), s.n, m);
+    Eigen::Map<Eigen::MatrixXd> Bc(static_cast<double*>(w.B->x), s.n, m);
     Bc = B;
     for (int d : s.fixedDofs) Bc.row(d).setZero();
 
     // One pass over the factor for all m columns.
-    if (!cholmod_solve2(CHOLMOD_A, s.L, s.B, nullptr, &s.X, nullptr, &s.Y, &s.E, &s.common)) s.check("cholmod_solve2");
+    if (!cholmod_solve2(CHOLMOD_A, s.L, w.B, nullptr, &w.X, nullptr, &w.Y, &w.E, &s.common)) s.check("cholmod_solve2");
     s.check("cholmod_solve2");
-    X = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>(static_cast<const double*>(s.X->x), s.n, m,
-                                                                  Eigen::OuterStride<>(static_cast<int>(s.X->d)));
+    X = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>(static_cast<const double*>(w.X->x), s.n, m,
+                                                                  Eigen::OuterStride<>(static_cast<int>(w.X->d)));
 }
 
 Eigen::MatrixXd CholmodSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& B) {
