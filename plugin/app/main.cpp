@@ -81,6 +81,17 @@ private:
     std::chrono::steady_clock::time_point lastDraw_{};
 };
 
+// Runs; a failure is printed as "soro: error: ..." and returns false (exit code 1).
+bool runReportingErrors(soro::Simulation& simulation, const soro::RunOptions& options, soro::RunSummary& summary) {
+    try {
+        summary = simulation.run(options);
+        return true;
+    } catch (const std::exception& e) {
+        std::cerr << "soro: error: " << e.what() << "\n";
+        return false;
+    }
+}
+
 int runCommand(const CommonOptions& common, std::optional<double> duration, std::optional<long> samples,
                std::string output, bool quiet) {
     std::unique_ptr<soro::Scene> scene = soro::Scene::loadFile(common.scene, makeSceneOptions(common));
@@ -101,12 +112,7 @@ int runCommand(const CommonOptions& common, std::optional<double> duration, std:
     std::signal(SIGTERM, requestStop);
 
     soro::RunSummary summary;
-    try {
-        summary = simulation.run(options);
-    } catch (const std::exception& e) {
-        std::cerr << "soro: error: " << e.what() << "\n";
-        return 1;
-    }
+    if (!runReportingErrors(simulation, options, summary)) return 1;
     if (!quiet) {
         std::printf("%s: %ld samples, %.6g s simulated, wall time %.3f s (%.3f ms per sample), outputs in %s\n",
                     scene->getName().c_str(), summary.samples, summary.simulatedTime, summary.wallSeconds,
@@ -185,12 +191,7 @@ int benchConstraintCommand(const CommonOptions& common, long samples, const std:
     };
     std::signal(SIGINT, requestStop);
     soro::RunSummary summary;
-    try {
-        summary = simulation.run(options);
-    } catch (const std::exception& e) {
-        std::cerr << "soro: error: " << e.what() << "\n";
-        return 1;
-    }
+    if (!runReportingErrors(simulation, options, summary)) return 1;
     const long n = static_cast<long>(total.size());
     const auto& body = solver.getSolver().getBody();
     std::printf("%s: %ld samples (dt %.6g s), %zu nodes, %zu actuators, %zu effectors; %s, refactorEvery=%d, "

@@ -44,6 +44,7 @@ void ConstraintSolver::init(Scene& scene) {
     if (refactorEvery.get() == 1) {
         if (refactorDisplacement.get() > 0) fail(refactorDisplacement, "has no effect unless refactorEvery > 1");
         if (checkCompliance.get()) fail(checkCompliance, "has no effect unless refactorEvery > 1");
+        if (heldCompliance.get() != "auto") fail(heldCompliance, "has no effect unless refactorEvery > 1");
     } else {
         const auto* euler = dynamic_cast<const EulerImplicitSolver*>(solver_);
         if (!euler)
@@ -178,8 +179,8 @@ public:
             }
             // Exact mode: Y by a multi-column solve; reuse: from the held compliance (same W).
             Eigen::MatrixXd Y, ha;
-            if (component_.refactorEvery.get() == 1) Y = linearize(x, nullptr);
-            else ha = linearizeWithPointCompliance(x);
+            if (usesPointCompliance()) ha = linearizeWithPointCompliance(x);
+            else Y = linearize(x, nullptr);  // with the factor held (the step's)
             if (checkStepper_) {
                 const Clock::time_point checkStart = Clock::now();
                 space_.complianceError = calcComplianceError(xStart, x);
@@ -256,6 +257,15 @@ private:
         Eigen::MatrixXd Z, C;
         bool valid = false;
     };
+
+    // Factor reuse with the point compliance: its refresh costs a solve with 3P columns, the other
+    // way one with m columns at every sample.
+    bool usesPointCompliance() {
+        if (component_.refactorEvery.get() == 1 || component_.heldCompliance.get() == "solve") return false;
+        if (component_.heldCompliance.get() == "points") return true;
+        if (held_.Jt.size() == 0) setUpPointCompliance(component_.getSolver().getBody().getRestPositions().size());
+        return held_.Jt.cols() <= 4 * static_cast<Eigen::Index>(component_.getActuators().size());
+    }
 
     int pointSlot(const ConstraintPoints& points, int index) {
         for (size_t k = 0; k < held_.points.size(); ++k)

@@ -55,6 +55,11 @@ public:
                                       "With refactorEvery > 1: refactor as well when a node moved more than this since the "
                                       "last factorization (0: no such test)",
                                       Check().nonNegative()};
+    Attr<std::string> heldCompliance{this, "heldCompliance", "auto", "",
+                                     "With refactorEvery > 1, how W uses the held factor: points (A^-1 on the constraint points, "
+                                     "made once per factorization: one solve with 3 columns per point), solve (A^-1 H_a^T solved at "
+                                     "every sample), or auto (points when 3 x points <= 4 x actuators)",
+                                     Check().oneOf({"auto", "points", "solve"})};
     Attr<bool> checkCompliance{this, "checkCompliance", false, "",
                                "With refactorEvery > 1: compute the exact W_ea as well at every sample (one more factorization, "
                                "not counted in the timings) and report the relative difference (ConstraintSpace::complianceError)"};

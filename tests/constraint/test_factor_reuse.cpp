@@ -85,22 +85,37 @@ TEST(FactorReuse, HeldComplianceIsExactWhereTheFactorIsFresh) {
     // W from the held compliance (A^-1)_SS against W from a new factorization of A(x_k) at every
     // sample (checkCompliance): equal to round-off where the factor was just made, different in
     // between (the beam moved; how much is bounded by refreshing: next test).
-    const Recorded r = run(fallingBeam(kTwoCables, "refactorEvery=\"4\" checkCompliance=\"true\""), 24);
-    int fresh = 0, held = 0;
-    for (const SampleRecord& s : r.samples) {
-        if (s.index == 0) continue;
-        ASSERT_FALSE(std::isnan(s.complianceError)) << "sample " << s.index;
-        // Sample 1 steps from x_0 with the factor of A(x_0) made at sample 0: fresh too.
-        if (s.refactored || s.index == 1) {
-            ++fresh;
-            EXPECT_LE(s.complianceError, 1e-12) << "sample " << s.index;
-        } else {
-            ++held;
-            EXPECT_GT(s.complianceError, 1e-12) << "sample " << s.index;
+    for (const std::string way : {"points", "solve"}) {
+        SCOPED_TRACE(way);
+        const Recorded r = run(fallingBeam(kTwoCables, "refactorEvery=\"4\" checkCompliance=\"true\" heldCompliance=\"" + way + "\""), 24);
+        int fresh = 0, held = 0;
+        for (const SampleRecord& s : r.samples) {
+            if (s.index == 0) continue;
+            ASSERT_FALSE(std::isnan(s.complianceError)) << "sample " << s.index;
+            // Sample 1 steps from x_0 with the factor of A(x_0) made at sample 0: fresh too.
+            if (s.refactored || s.index == 1) {
+                ++fresh;
+                EXPECT_LE(s.complianceError, 1e-12) << "sample " << s.index;
+            } else {
+                ++held;
+                EXPECT_GT(s.complianceError, 1e-12) << "sample " << s.index;
+            }
         }
+        EXPECT_GT(fresh, 3);
+        EXPECT_GT(held, 10);
     }
-    EXPECT_GT(fresh, 3);
-    EXPECT_GT(held, 10);
+}
+
+TEST(FactorReuse, BothHeldCompliancesGiveTheSameMotion) {
+    // The point compliance (C = J A^-1 J^T made at each factorization) and the per-sample solve
+    // A^-1 H_a^T with the same held factor are two computations of the same W and Y.
+    const std::string attributes = "refactorEvery=\"4\" heldCompliance=";
+    const Recorded a = run(fallingBeam(kTwoCables, attributes + "\"points\""), 20);
+    const Recorded b = run(fallingBeam(kTwoCables, attributes + "\"solve\""), 20);
+    const double motion = (a.x - run(fallingBeam(kTwoCables, attributes + "\"points\""), 0).x).lpNorm<Eigen::Infinity>();
+    ASSERT_GT(motion, 0.1);
+    EXPECT_LE((a.x - b.x).lpNorm<Eigen::Infinity>(), 1e-9 * motion);
+    EXPECT_LE((a.samples.back().Wea - b.samples.back().Wea).norm(), 1e-10 * b.samples.back().Wea.norm());
 }
 
 TEST(FactorReuse, RefactorizationSchedule) {
@@ -157,6 +172,7 @@ TEST(FactorReuse, ConfigurationErrorsNameTheAttribute) {
     // Options of factor reuse without factor reuse are refused, not ignored.
     expectError(fallingBeam(kTwoCables, "checkCompliance=\"true\""), "checkCompliance", "refactorEvery > 1");
     expectError(fallingBeam(kTwoCables, "refactorDisplacement=\"1\""), "refactorDisplacement", "refactorEvery > 1");
+    expectError(fallingBeam(kTwoCables, "heldCompliance=\"points\""), "heldCompliance", "refactorEvery > 1");
 }
 
 TEST(FactorReuse, SingularActuatorCompliance) {

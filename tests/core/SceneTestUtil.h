@@ -5,6 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -12,6 +18,13 @@
 namespace soro::test {
 
 // Wraps component elements in a root node; the first line of `body` is line 2 of the file.
+// Column of `token` on `line` (1-based), for lines of inline scenes.
+inline int col(const std::string& line, const std::string& token) {
+    size_t at = line.find(token);
+    EXPECT_NE(at, std::string::npos) << token;
+    return static_cast<int>(at) + 1;
+}
+
 inline std::string sceneXml(const std::string& body) { return "<Node name=\"root\" dt=\"0.01\">\n" + body + "</Node>\n"; }
 
 // Loads the text and expects the first diagnostic at (line, column) containing `fragment`.
@@ -30,9 +43,23 @@ inline void expectSceneError(const std::string& xml, int line, int column, const
     }
 }
 
-// A fresh, empty directory under the build tree.
+// A fresh, empty directory under the build tree, of this test process: ctest -j runs every test
+// in its own process, and two of them must not empty each other's directory.
+// Directories of test processes that have ended are removed on the way.
 inline std::filesystem::path freshDirectory(const std::string& name) {
-    std::filesystem::path dir = std::filesystem::path(SORO_BINARY_DIR) / "test-output" / name;
+    const std::filesystem::path root = std::filesystem::path(SORO_BINARY_DIR) / "test-output";
+    static const bool swept = [&root] {
+        std::error_code ignored;
+        for (const auto& entry : std::filesystem::directory_iterator(root, ignored)) {
+            const std::string leaf = entry.path().filename().string();
+            if (leaf.rfind("pid-", 0) != 0) continue;
+            const int pid = std::atoi(leaf.c_str() + 4);
+            if (pid > 0 && pid != ::getpid() && ::kill(pid, 0) != 0 && errno == ESRCH) std::filesystem::remove_all(entry.path(), ignored);
+        }
+        return true;
+    }();
+    (void)swept;
+    std::filesystem::path dir = root / ("pid-" + std::to_string(::getpid())) / name;
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     return dir;

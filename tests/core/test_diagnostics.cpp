@@ -8,13 +8,6 @@ using namespace soro::test;
 
 namespace {
 
-// Column of `token` on `line` (1-based), for lines of inline scenes.
-int col(const std::string& line, const std::string& token) {
-    size_t at = line.find(token);
-    EXPECT_NE(at, std::string::npos) << token;
-    return static_cast<int>(at) + 1;
-}
-
 const std::string kBody = "    <RigidBody name=\"bob\" mass=\"1\" position=\"0 0 -100\"/>\n";
 
 }  // namespace

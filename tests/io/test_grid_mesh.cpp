@@ -15,12 +15,6 @@ using namespace soro::test;
 
 namespace {
 
-int col(const std::string& line, const std::string& token) {
-    size_t at = line.find(token);
-    EXPECT_NE(at, std::string::npos) << token;
-    return static_cast<int>(at) + 1;
-}
-
 // A scene whose only component is `element` (line 2), e.g. <GridMesh name="grid" .../>.
 std::unique_ptr<Scene> gridScene(const std::string& element) { return Scene::loadText(sceneXml(element + "\n"), "grid.xml"); }
 

@@ -14,12 +14,6 @@ using namespace soro::test;
 
 namespace {
 
-int col(const std::string& line, const std::string& token) {
-    size_t at = line.find(token);
-    EXPECT_NE(at, std::string::npos) << token;
-    return static_cast<int>(at) + 1;
-}
-
 // A 2 x 1 x 1 mm box, 2 x 1 x 1 cells: 12 nodes, 12 tetrahedra.
 const std::string& boxMesh() {
     static const std::string path = [] {
