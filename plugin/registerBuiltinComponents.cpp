@@ -1,5 +1,6 @@
 // Every module of the soro library, in layer order: one line per module.
 #include "constraint/registerComponents.h"
+#include "control/registerComponents.h"
 #include "core/registerComponents.h"
 #include "io/registerComponents.h"
 #include "multibody/registerComponents.h"
@@ -14,6 +15,7 @@ void registerBuiltinComponents(Registry& registry) {
     registerSoftBodyComponents(registry);
     registerSolverComponents(registry);
     registerConstraintComponents(registry);
+    registerControlComponents(registry);
     registerIoComponents(registry);
     registry.setModule("scene");
 }

@@ -15,7 +15,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-
+#include <limits>
 #include <ostream>
 
 namespace soro {

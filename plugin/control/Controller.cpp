@@ -1,0 +1,160 @@
+#include "control/Controller.h"
+
+#include "constraint/ConstraintSolver.h"
+#include "constraint/JacobianAnalysis.h"
+#include "constraint/PositionEffector.h"
+#include "control/Goal.h"
+#include "core/Scene.h"
+
+#include <Eigen/SVD>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace soro {
+
+Eigen::MatrixXd calcPseudoInverse(const Eigen::MatrixXd& A, double rankTolerance) {
+    if (!(rankTolerance >= 0)) throw std::invalid_argument("calcPseudoInverse: rankTolerance must be >= 0");
+    if (A.size() == 0) return Eigen::MatrixXd::Zero(A.cols(), A.rows());
+    // A = U S V^T; A^+ = V S^+ U^T with the singular values above the relative cutoff inverted.
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    const Eigen::VectorXd& s = svd.singularValues();
+    const double cutoff = rankTolerance * s[0];
+    Eigen::VectorXd inverse = Eigen::VectorXd::Zero(s.size());
+    for (Eigen::Index i = 0; i < s.size(); ++i)
+        if (s[i] > cutoff) inverse[i] = 1.0 / s[i];
+    return svd.matrixV() * inverse.asDiagonal() * svd.matrixU().transpose();
+}
+
+// ---- Controller ----
+
+namespace {
+
+int countEffectorPoints(const ConstraintSolver& solver) {
+    int points = 0;
+    for (const PositionEffector* e : solver.getEffectors()) points += static_cast<int>(e->getSelectedPoints().size());
+    return points;
+}
+
+}  // namespace
+
+void Controller::init(Scene&) { solver_ = &findConstraintSolver(*this, solver, solver.get()); }
+
+void Controller::addToSystem(SystemBuilder&) {
+    checkConstraintSolver(*this, solver, *solver_);
+    // A goal gives one position per effector point.
+    if (const Goal* g = goal.get()) {
+        const int points = countEffectorPoints(*solver_);
+        if (g->getPointCount() != points)
+            fail(goal, g->describe() + " gives " + std::to_string(g->getPointCount()) + " positions, but " + solver_->describe() + " has " +
+                           std::to_string(points) + " effector points");
+    }
+    // The actuators' limits, as the commands are clamped to them.
+    limits_.clear();
+    for (const CableBase* a : solver_->getActuators())
+        limits_.push_back({a->minForce.get(), a->maxForce.get(), -a->maxNegativeDisp.get(), a->maxPositiveDisp.get(), a->maxDispVariation.get()});
+}
+
+std::unique_ptr<SampleTask> Controller::makeSampleTask(const RunContext& context) const {
+    return std::make_unique<ControllerTask>(*this, context);
+}
+
+std::unique_ptr<MeasurementSource> Controller::makeMeasurementSource(const RunContext&) const { return std::make_unique<ObserverAsPlant>(); }
+
+Eigen::VectorXd Controller::calcGoalRows(double time, const ConstraintSpace& space) const {
+    const Goal* g = goal.get();
+    if (!g) return space.effectorGoal;
+    // Each effector's points in turn, through its used directions (as PositionEffector's rows).
+    const std::vector<Vec3> positions = g->calcPositions(time);
+    Eigen::VectorXd rows(space.deltaE.size());
+    Eigen::Index row = 0;
+    size_t point = 0;
+    for (const PositionEffector* e : solver_->getEffectors()) {
+        std::vector<Vec3> used;
+        for (int j = 0; j < 3; ++j)
+            if (e->useDirections.get()[j]) used.push_back(e->directions.get()[j].normalized());
+        for (size_t k = 0; k < e->getSelectedPoints().size(); ++k, ++point)
+            for (const Vec3& d : used) rows[row++] = d.dot(positions.at(point));
+    }
+    return rows;
+}
+
+// ---- ControllerTask ----
+
+ControllerTask::ControllerTask(const Controller& component, const RunContext& context)
+    : component_(component), context_(context), law_(component.makeLaw()), measurement_(component.makeMeasurementSource(context)) {}
+
+void ControllerTask::atSample(const SampleInfo& sample, SimTK::State&) {
+    if (!solverTask_) {
+        solverTask_ = dynamic_cast<ConstraintSolverTask*>(context_.findTask(component_.getSolver()));
+        if (!solverTask_) throw std::runtime_error(component_.describe() + ": " + component_.getSolver().describe() + " has no task in this run");
+    }
+    const ConstraintSpace& space = solverTask_->getConstraintSpace();
+    const std::vector<ActuatorLimits>& limits = component_.getLimits();
+    const int m = static_cast<int>(limits.size());
+
+    // Measurement and goal at t_k.
+    ControlSample out;
+    out.sample = sample.index;
+    out.time = sample.time;
+    const EffectorMeasurement measured = measurement_->measure(sample, space);
+    if (measured.rows.size() != space.deltaE.size())
+        throw std::runtime_error(component_.describe() + ": " + measurement_->describe() + " gave " + std::to_string(measured.rows.size()) +
+                                 " effector rows, expected " + std::to_string(space.deltaE.size()));
+    out.measured = measured.rows;
+    out.goal = component_.calcGoalRows(sample.time, space);
+    out.errorNorm = (out.measured - out.goal).norm();
+
+    // The law's commands for sample k+1.
+    const ControlContext context{sample.index, sample.time, component_.getNode()->getDt(), measured, out.goal, space, limits};
+    out.commands.assign(m, ActuatorCommand{ActuatorCommand::Kind::HoldForce, 0});
+    law_->calcCommands(context, out.commands);
+    if (static_cast<int>(out.commands.size()) != m)
+        throw std::runtime_error(component_.describe() + ": the law wrote " + std::to_string(out.commands.size()) + " commands for " +
+                                 std::to_string(m) + " actuators");
+
+    // Saturation: clamp each command to its actuator's limits, flag it.
+    out.clamped.assign(m, false);
+    for (int i = 0; i < m; ++i) {
+        ActuatorCommand& c = out.commands[i];
+        const ActuatorLimits& l = limits[i];
+        if (c.kind != ActuatorCommand::Kind::HoldForce && !std::isfinite(c.value))
+            throw std::runtime_error(component_.describe() + ": non-finite command for " + space.actuators[i]->describe() + " at sample " +
+                                     std::to_string(sample.index));
+        double value = c.value;
+        if (c.kind == ActuatorCommand::Kind::Force) {
+            value = std::clamp(value, l.minForce, l.maxForce);
+        } else if (c.kind == ActuatorCommand::Kind::Displacement) {
+            value = std::clamp(value, l.minDisplacement, l.maxDisplacement);
+            value = std::clamp(value, space.deltaA[i] - l.maxDisplacementVariation, space.deltaA[i] + l.maxDisplacementVariation);
+        }
+        if (value != c.value) {
+            out.clamped[i] = true;
+            c.value = value;
+        }
+        out.saturated = out.saturated || out.clamped[i] || (i < static_cast<int>(space.saturated.size()) && space.saturated[i]);
+        solverTask_->setCommand(i, c);
+    }
+
+    // Statistics.
+    if (statistics_.samples == 0) statistics_.firstError = out.errorNorm;
+    ++statistics_.samples;
+    if (out.saturated) ++statistics_.saturatedSamples;
+    statistics_.lastError = out.errorNorm;
+    statistics_.maxError = std::max(statistics_.maxError, out.errorNorm);
+    statistics_.sumError += out.errorNorm;
+    history_.push_back(std::move(out));
+}
+
+void ControllerTask::finish(const SampleInfo&, const SimTK::State&) {
+    if (statistics_.samples == 0) return;
+    std::fprintf(stderr,
+                 "soro: %s: %ld samples, error %.3g mm -> %.3g mm (mean %.3g, largest %.3g mm), %ld saturated samples; measurement: %s\n",
+                 component_.describe().c_str(), statistics_.samples, statistics_.firstError, statistics_.lastError,
+                 statistics_.sumError / static_cast<double>(statistics_.samples), statistics_.maxError, statistics_.saturatedSamples,
+                 measurement_->describe().c_str());
+}
+
+}  // namespace soro

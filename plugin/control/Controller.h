@@ -1,0 +1,165 @@
+#pragma once
+// Controllers as components (Sec. III of the seed paper). A controller is called once per sample
+// k, in Phase::Control, after the ConstraintSolver (the observer) has computed sample k; it writes
+// the actuator commands that the solver applies at sample k+1. See docs/control.md.
+//
+// The split follows the model / state rule: the Controller component holds the attributes (fixed
+// once the scene is built); the per-run ControlLaw it makes (makeLaw) holds whatever the law
+// changes during a run (an integrator, a filter). The generic ControllerTask does the rest:
+//   1. measurement y_k from the run's MeasurementSource (for now ObserverAsPlant: the observer's
+//      own delta_e, the "ideal plant"; a Plant + MotionCaptureSensor will supply it later);
+//   2. goal rows y_d(t_k) from the linked Goal, or the PositionEffectors' effectorGoal;
+//   3. the law's commands (Force: lambda target, mN; Displacement: delta_a target, mm);
+//   4. saturation: Force targets clamped to [minForce, maxForce], Displacement targets to
+//      [-maxNegativeDisp, maxPositiveDisp] and to delta_a,k +- maxDispVariation; a sample is
+//      saturated when a command was clamped or the solver held an actuator at a limit at sample k.
+//      Laws that build their targets from the current lambda_k / delta_a,k (as the observer laws
+//      do) cannot wind up: the targets never accumulate beyond the limits;
+//   5. setCommand() on the ConstraintSolverTask; statistics; a one-line summary when the run ends.
+#include "constraint/ConstraintSolver.h"
+#include "constraint/ConstraintSpace.h"
+#include "control/Goal.h"
+#include "core/Component.h"
+#include "core/Sample.h"
+
+#include <Eigen/Core>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace soro {
+
+// The minimum-norm pseudo-inverse A^+ = V diag(1/s_i) U^T (Eigen::JacobiSVD), dropping the
+// singular values s_i <= rankTolerance * s_max (so a rank-deficient A gives a finite A^+, the
+// least-squares solution of least norm). For a full-row-rank e x m A (m >= e) it equals
+// A^T (A A^T)^-1 (Sec. II.B). Throws std::invalid_argument when rankTolerance < 0.
+Eigen::MatrixXd calcPseudoInverse(const Eigen::MatrixXd& A, double rankTolerance = 1e-9);
+
+// The limits of actuator i, from its CableBase attributes (infinite when not given).
+struct ActuatorLimits {
+    double minForce = 0, maxForce = 0;                // mN
+    double minDisplacement = 0, maxDisplacement = 0;  // mm: -maxNegativeDisp, maxPositiveDisp
+    double maxDisplacementVariation = 0;              // mm per sample
+};
+
+// What the controller is told the effector is: positions of the effector rows (the layout of
+// ConstraintSpace::deltaE: 3 rows per point, or one per used direction, effectors in scene order).
+struct EffectorMeasurement {
+    double time = 0;       // s, when it was measured
+    Eigen::VectorXd rows;  // mm
+};
+
+// Where measurements come from: the boundary a hardware bridge would implement (a sensor driver).
+class MeasurementSource {
+public:
+    virtual ~MeasurementSource() = default;
+    // "ideal plant (the observer's delta_e)", for messages.
+    virtual std::string describe() const = 0;
+    // The measurement at sample k; `observer` is the model's constraint space at k.
+    virtual EffectorMeasurement measure(const SampleInfo& sample, const ConstraintSpace& observer) = 0;
+};
+
+// The ideal plant: plant = observer, no noise. The measurement is the observer's delta_e.
+class ObserverAsPlant final : public MeasurementSource {
+public:
+    std::string describe() const override { return "ideal plant (the observer's delta_e)"; }
+    EffectorMeasurement measure(const SampleInfo& sample, const ConstraintSpace& observer) override {
+        return {sample.time, observer.deltaE};
+    }
+};
+
+// What a law sees at sample k. Sizes: m actuators, e effector rows.
+struct ControlContext {
+    long sample = 0;                                // k
+    double time = 0;                                // t_k, s
+    double dt = 0;                                  // sampling period T, s
+    const EffectorMeasurement& measured;            // y_k (e), from the plant
+    const Eigen::VectorXd& goal;                    // y_d(t_k) (e), mm
+    const ConstraintSpace& observer;                // the model at k: W_ea (e x m), W_aa (m x m), delta_e, delta_a, lambda
+    const std::vector<ActuatorLimits>& limits;      // m
+
+    const Eigen::MatrixXd& Wea() const { return observer.Wea; }        // mm/mN
+    const Eigen::MatrixXd& Waa() const { return observer.Waa; }        // mm/mN
+    const Eigen::VectorXd& deltaE() const { return observer.deltaE; }  // model effector rows, mm
+    const Eigen::VectorXd& deltaA() const { return observer.deltaA; }  // cable shortenings, mm
+    const Eigen::VectorXd& lambda() const { return observer.lambda; }  // cable tensions, mN
+    int actuatorCount() const { return static_cast<int>(observer.lambda.size()); }
+};
+
+// The per-run part of a controller: called at every sample with the context; writes one command
+// per actuator into `commands` (m entries, preset to HoldForce: keep the current tension).
+class ControlLaw {
+public:
+    virtual ~ControlLaw() = default;
+    virtual void calcCommands(const ControlContext& context, std::vector<ActuatorCommand>& commands) = 0;
+};
+
+// The base of every controller component. Derived classes declare their attributes and makeLaw().
+class Controller : public Component {
+public:
+    Link<ConstraintSolver> solver{this, "solver", "ConstraintSolver", "The ConstraintSolver (observer) driven (default: the one of this node)"};
+    Link<Goal> goal{this, "goal", "Goal",
+                    "Goal of the effector points: an EffectorGoal, CircleTrajectory or WaypointTrajectory (default: the "
+                    "PositionEffectors' effectorGoal)"};
+
+    void init(Scene& scene) override;
+    void addToSystem(SystemBuilder& builder) override;
+    std::unique_ptr<SampleTask> makeSampleTask(const RunContext& context) const override;
+
+    // The law of one run.
+    virtual std::unique_ptr<ControlLaw> makeLaw() const = 0;
+    // The measurement of one run (default: ObserverAsPlant).
+    virtual std::unique_ptr<MeasurementSource> makeMeasurementSource(const RunContext& context) const;
+
+    const ConstraintSolver& getSolver() const { return *solver_; }
+    // y_d(t) as effector rows (the goal's points through each PositionEffector's used directions),
+    // or the solver's effectorGoal rows without a goal link.
+    Eigen::VectorXd calcGoalRows(double time, const ConstraintSpace& space) const;
+    const std::vector<ActuatorLimits>& getLimits() const { return limits_; }
+
+private:
+    const ConstraintSolver* solver_ = nullptr;
+    std::vector<ActuatorLimits> limits_;
+};
+
+// One sample of a controller's run.
+struct ControlSample {
+    long sample = -1;
+    double time = 0;                       // s
+    Eigen::VectorXd measured, goal;        // y_k, y_d (e rows, mm)
+    double errorNorm = 0;                  // |y_k - y_d|, mm
+    std::vector<ActuatorCommand> commands; // sent for sample k+1 (after clamping)
+    std::vector<bool> clamped;             // per actuator: the law's command was clamped to a limit
+    bool saturated = false;                // a command clamped, or the solver held an actuator at a limit at k
+};
+
+struct ControlStatistics {
+    long samples = 0;
+    long saturatedSamples = 0;
+    double firstError = 0, lastError = 0, maxError = 0, sumError = 0;  // mm
+};
+
+class ControllerTask final : public SampleTask {
+public:
+    ControllerTask(const Controller& component, const RunContext& context);
+    Phase getPhase() const override { return Phase::Control; }
+    void atSample(const SampleInfo& sample, SimTK::State& state) override;
+    void finish(const SampleInfo& lastSample, const SimTK::State& state) override;
+
+    const ControlSample& getLast() const { return history_.back(); }
+    const std::vector<ControlSample>& getHistory() const { return history_; }
+    const ControlStatistics& getStatistics() const { return statistics_; }
+    const MeasurementSource& getMeasurementSource() const { return *measurement_; }
+
+private:
+    const Controller& component_;
+    const RunContext& context_;
+    ConstraintSolverTask* solverTask_ = nullptr;  // found at the first sample
+    std::unique_ptr<ControlLaw> law_;
+    std::unique_ptr<MeasurementSource> measurement_;
+    std::vector<ControlSample> history_;
+    ControlStatistics statistics_;
+};
+
+}  // namespace soro

@@ -1,0 +1,42 @@
+#pragma once
+// The observer-based control laws of the seed paper (Sec. III), shared by
+// ObserverClosedLoopController (y from the measurement) and OpenLoopController (y from the model).
+// With e = y_k - y_d (effector rows, mm) and the observer's W_ea (e x m), W_aa (m x m) at sample k:
+//   force mode (Eq. 18):        dlambda = -mu W_ea^+ e,   lambda_{k+1} = lambda_k + dlambda  (Force commands, mN)
+//   displacement mode (Eq. 23): ddelta_a = -mu J^+ e,     J = W_ea W_aa^+ (Eq. 12),
+//                               delta_a,{k+1} = delta_a,k + ddelta_a   (Displacement targets, mm)
+// ^+ is the minimum-norm SVD pseudo-inverse (calcPseudoInverse, singular values <= rankTolerance x
+// the largest dropped). On the model of Eq. 7 the error obeys e_{k+1} = (1 - mu) e_k when W_ea
+// (or J) has full row rank, so V = e^T e decreases by mu (2 - mu) V (Eq. 22): stable for 0 < mu < 2.
+// lambda_k and delta_a,k are the solver's current values (not a sum kept by the law), so clamped
+// targets never wind up.
+#include "control/Controller.h"
+
+namespace soro {
+
+class ObserverController : public Controller {
+public:
+    Attr<double> mu{this, "mu", 0.5, "", "Gain mu of Eq. 18 / 23; the ideal loop is stable for 0 < mu < 2", Check().positive()};
+    Attr<std::string> mode{this, "mode", "force", "",
+                           "force: tension increments dlambda = -mu W_ea^+ e (Eq. 18); displacement: shortening increments "
+                           "ddelta_a = -mu J^+ e (Eq. 23)",
+                           Check().oneOf({"force", "displacement"})};
+    Attr<double> rankTolerance{this, "rankTolerance", 1e-9, "",
+                               "Pseudo-inverses drop singular values at or below rankTolerance x the largest one", Check().range(0, 1)};
+
+    std::unique_ptr<ControlLaw> makeLaw() const override;
+    // y_k as this controller takes it: the measurement (closed loop) or the model (open loop).
+    virtual const Eigen::VectorXd& selectOutput(const ControlContext& context) const = 0;
+};
+
+// The law of one run (no state of its own: it starts from the solver's lambda_k, delta_a,k).
+class ObserverLaw final : public ControlLaw {
+public:
+    explicit ObserverLaw(const ObserverController& controller) : controller_(controller) {}
+    void calcCommands(const ControlContext& context, std::vector<ActuatorCommand>& commands) override;
+
+private:
+    const ObserverController& controller_;
+};
+
+}  // namespace soro

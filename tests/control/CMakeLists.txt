@@ -1,0 +1,1 @@
+soro_add_test(control_tests test_control.cpp test_goals.cpp)
