@@ -1,5 +1,6 @@
 // The Jacobian analysis (J = W_ea W_aa^+, Eq. 12-14 of the seed paper) against hand-made matrices
 // and on the cable beam (rank, near-singular placements), and the ConstraintMonitor's JSON Lines.
+#include "SingularValues.h"
 #include "CableBeam.h"
 
 #include "constraint/ConstraintMonitor.h"
@@ -42,16 +43,6 @@ Eigen::MatrixXd randomSpd(int m, unsigned seed) {
     std::srand(seed);
     Eigen::MatrixXd B = Eigen::MatrixXd::Random(m, m);
     return B * B.transpose() + 0.5 * Eigen::MatrixXd::Identity(m, m);
-}
-
-// The singular values of A from the eigenvalues of A^T A or A A^T (the smaller one), decreasing:
-// an independent reference for JacobiSVD.
-Eigen::VectorXd singularValuesFromEigen(const Eigen::MatrixXd& A) {
-    Eigen::MatrixXd G = A.rows() <= A.cols() ? Eigen::MatrixXd(A * A.transpose()) : Eigen::MatrixXd(A.transpose() * A);
-    Eigen::VectorXd e = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(G).eigenvalues();  // increasing
-    Eigen::VectorXd s(e.size());
-    for (Eigen::Index i = 0; i < e.size(); ++i) s[i] = std::sqrt(std::max(0.0, e[e.size() - 1 - i]));
-    return s;
 }
 
 // A run of a cable-beam scene; the tasks stay reachable through the Simulation.

@@ -3,6 +3,7 @@
 // Eq. 7 agrees with the motion), the rank of W_ea for good and bad cable placements (Eq. 13-14),
 // and the same set-up on the SoftRobots mesh when that reference data is present.
 // Units: mm, kg, s, mN.
+#include "SingularValues.h"
 #include "../core/SceneTestUtil.h"
 
 #include "constraint/ConstraintSolver.h"
@@ -104,16 +105,6 @@ std::unique_ptr<DiamondRun> atRest(const std::vector<Cable>& cables, const std::
     }
     err = testing::internal::GetCapturedStderr();
     return run;
-}
-
-// The singular values of A (3 x m) from the eigenvalues of A A^T or A^T A (the smaller one),
-// decreasing: an independent reference for the JacobianAnalysis' SVD.
-Eigen::VectorXd singularValuesFromEigen(const Eigen::MatrixXd& A) {
-    Eigen::MatrixXd G = A.rows() <= A.cols() ? Eigen::MatrixXd(A * A.transpose()) : Eigen::MatrixXd(A.transpose() * A);
-    Eigen::VectorXd e = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(G).eigenvalues();  // increasing
-    Eigen::VectorXd s(e.size());
-    for (Eigen::Index i = 0; i < e.size(); ++i) s[i] = std::sqrt(std::max(0.0, e[e.size() - 1 - i]));
-    return s;
 }
 
 // The cables of diamond_direct.xml: knee centre -> pull point on the base column, 5 mm above its bottom.
