@@ -14,7 +14,8 @@
 // f_ext + f(x) + H(x)^T lambda = 0 with the actuator conditions until the correction is below
 // `tolerance`, so each sample ends at the exact nonlinear equilibrium; their W includes the
 // cables' geometric stiffness (lambda d2L/dx2, by Woodbury). Dynamic bodies take one linearized
-// implicit step (as SOFA does) and their W excludes it, as SoftRobots' does. lambda is kept in the
+// implicit step (as SOFA does) and their W excludes it, as SoftRobots' does; sub-stepped ones
+// (EulerImplicitSolver substeps > 1) repeat 1-5 on every substep with the sample's commands. lambda is kept in the
 // Simbody State (so a copied State restores it). Results: ConstraintSpace.
 // Factor reuse (fast mode, dynamic bodies with one linearized step per sample): with
 // refactorEvery = k > 1 the operator A is factored at most every k samples (and whenever a node

@@ -1,10 +1,13 @@
 target_sources(soro PRIVATE
   CircleTrajectory.cpp
   Controller.cpp
+  ControllerMonitor.cpp
   EffectorGoal.cpp
+  MotionCaptureSensor.cpp
   ObserverClosedLoopController.cpp
   ObserverController.cpp
   OpenLoopController.cpp
+  ServoCablePlant.cpp
   WaypointTrajectory.cpp
   registerComponents.cpp
 )

@@ -40,7 +40,11 @@ int countEffectorPoints(const ConstraintSolver& solver) {
 
 }  // namespace
 
-void Controller::init(Scene&) { solver_ = &findConstraintSolver(*this, solver, solver.get()); }
+void Controller::init(Scene& scene) {
+    solver_ = &findConstraintSolver(*this, solver, solver.get());
+    if (sensor.get()) scene.requireInitialized(*sensor.get());
+    if (plant.get()) scene.requireInitialized(*plant.get());
+}
 
 void Controller::addToSystem(SystemBuilder&) {
     checkConstraintSolver(*this, solver, *solver_);
@@ -50,6 +54,23 @@ void Controller::addToSystem(SystemBuilder&) {
         if (g->getPointCount() != points)
             fail(goal, g->describe() + " gives " + std::to_string(g->getPointCount()) + " positions, but " + solver_->describe() + " has " +
                            std::to_string(points) + " effector points");
+    }
+    // The sensor measures the observer's effector rows; the plant has the observer's cables.
+    if (const EffectorSensor* s = sensor.get()) {
+        const Eigen::Index rows = [&] {
+            int n = 0;
+            for (const PositionEffector* e : solver_->getEffectors()) n += e->getRowCount();
+            return n;
+        }();
+        if (s->getRowCount() != rows)
+            fail(sensor, s->describe() + " measures " + std::to_string(s->getRowCount()) + " effector rows, but " + solver_->describe() +
+                             " (the observer) has " + std::to_string(rows));
+    }
+    if (const ActuatorDriver* p = plant.get()) {
+        const int m = static_cast<int>(solver_->getActuators().size());
+        if (p->getActuatorCount() != m)
+            fail(plant, p->describe() + " drives " + std::to_string(p->getActuatorCount()) + " cables, but " + solver_->describe() +
+                            " (the observer) has " + std::to_string(m) + " actuators");
     }
     // The actuators' limits, as the commands are clamped to them.
     limits_.clear();
@@ -61,7 +82,10 @@ std::unique_ptr<SampleTask> Controller::makeSampleTask(const RunContext& context
     return std::make_unique<ControllerTask>(*this, context);
 }
 
-std::unique_ptr<MeasurementSource> Controller::makeMeasurementSource(const RunContext&) const { return std::make_unique<ObserverAsPlant>(); }
+std::unique_ptr<MeasurementSource> Controller::makeMeasurementSource(const RunContext& context) const {
+    if (const EffectorSensor* s = sensor.get()) return s->makeMeasurementSource(context);
+    return std::make_unique<ObserverAsPlant>();
+}
 
 Eigen::VectorXd Controller::calcGoalRows(double time, const ConstraintSpace& space) const {
     const Goal* g = goal.get();
@@ -84,7 +108,11 @@ Eigen::VectorXd Controller::calcGoalRows(double time, const ConstraintSpace& spa
 // ---- ControllerTask ----
 
 ControllerTask::ControllerTask(const Controller& component, const RunContext& context)
-    : component_(component), context_(context), law_(component.makeLaw()), measurement_(component.makeMeasurementSource(context)) {}
+    : component_(component),
+      context_(context),
+      law_(component.makeLaw()),
+      measurement_(component.makeMeasurementSource(context)),
+      plant_(component.plant.get() ? component.plant->makeCommandSink(context) : nullptr) {}
 
 void ControllerTask::atSample(const SampleInfo& sample, SimTK::State&) {
     if (!solverTask_) {
@@ -138,6 +166,25 @@ void ControllerTask::atSample(const SampleInfo& sample, SimTK::State&) {
         solverTask_->setCommand(i, c);
     }
 
+    // The same commands to the plant; servo drivers get displacement targets (Eq. 8 with the
+    // observer's W_aa: delta_a,k + W_aa (lambda_cmd - lambda_k), HoldForce being dlambda = 0).
+    if (plant_) {
+        if (component_.plant->acceptsForces()) {
+            out.plantCommands = out.commands;
+        } else {
+            Eigen::VectorXd dLambda = Eigen::VectorXd::Zero(m);
+            for (int i = 0; i < m; ++i)
+                if (out.commands[i].kind == ActuatorCommand::Kind::Force) dLambda[i] = out.commands[i].value - space.lambda[i];
+            const Eigen::VectorXd predicted = space.deltaA + space.Waa * dLambda;
+            out.plantCommands.resize(m);
+            for (int i = 0; i < m; ++i)
+                out.plantCommands[i] = out.commands[i].kind == ActuatorCommand::Kind::Displacement
+                                           ? out.commands[i]
+                                           : ActuatorCommand{ActuatorCommand::Kind::Displacement, predicted[i]};
+        }
+        plant_->send({sample.index, sample.time, out.plantCommands});
+    }
+
     // Statistics.
     if (statistics_.samples == 0) statistics_.firstError = out.errorNorm;
     ++statistics_.samples;
@@ -151,10 +198,10 @@ void ControllerTask::atSample(const SampleInfo& sample, SimTK::State&) {
 void ControllerTask::finish(const SampleInfo&, const SimTK::State&) {
     if (statistics_.samples == 0) return;
     std::fprintf(stderr,
-                 "soro: %s: %ld samples, error %.3g mm -> %.3g mm (mean %.3g, largest %.3g mm), %ld saturated samples; measurement: %s\n",
+                 "soro: %s: %ld samples, error %.3g mm -> %.3g mm (mean %.3g, largest %.3g mm), %ld saturated samples; measurement: %s%s%s\n",
                  component_.describe().c_str(), statistics_.samples, statistics_.firstError, statistics_.lastError,
                  statistics_.sumError / static_cast<double>(statistics_.samples), statistics_.maxError, statistics_.saturatedSamples,
-                 measurement_->describe().c_str());
+                 measurement_->describe().c_str(), plant_ ? "; commands to " : "", plant_ ? plant_->describe().c_str() : "");
 }
 
 }  // namespace soro

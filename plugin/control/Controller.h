@@ -6,8 +6,9 @@
 // The split follows the model / state rule: the Controller component holds the attributes (fixed
 // once the scene is built); the per-run ControlLaw it makes (makeLaw) holds whatever the law
 // changes during a run (an integrator, a filter). The generic ControllerTask does the rest:
-//   1. measurement y_k from the run's MeasurementSource (for now ObserverAsPlant: the observer's
-//      own delta_e, the "ideal plant"; a Plant + MotionCaptureSensor will supply it later);
+//   1. measurement y_k from the run's MeasurementSource: the linked `sensor` (an EffectorSensor,
+//      e.g. MotionCaptureSensor on a ServoCablePlant), or by default ObserverAsPlant (the
+//      observer's own delta_e, the "ideal plant"); see control/RobotInterface.h;
 //   2. goal rows y_d(t_k) from the linked Goal, or the PositionEffectors' effectorGoal;
 //   3. the law's commands (Force: lambda target, mN; Displacement: delta_a target, mm);
 //   4. saturation: Force targets clamped to [minForce, maxForce], Displacement targets to
@@ -15,10 +16,14 @@
 //      saturated when a command was clamped or the solver held an actuator at a limit at sample k.
 //      Laws that build their targets from the current lambda_k / delta_a,k (as the observer laws
 //      do) cannot wind up: the targets never accumulate beyond the limits;
-//   5. setCommand() on the ConstraintSolverTask; statistics; a one-line summary when the run ends.
+//   5. setCommand() on the ConstraintSolverTask; with a `plant` (an ActuatorDriver) the same
+//      commands are sent to it as a RobotCommand, force commands converted to displacement
+//      targets delta_a,k + W_aa (lambda_cmd - lambda_k) (Eq. 8, the observer's W_aa) for drivers
+//      that take displacements only; statistics; a one-line summary when the run ends.
 #include "constraint/ConstraintSolver.h"
 #include "constraint/ConstraintSpace.h"
 #include "control/Goal.h"
+#include "control/RobotInterface.h"
 #include "core/Component.h"
 #include "core/Sample.h"
 
@@ -41,32 +46,6 @@ struct ActuatorLimits {
     double minForce = 0, maxForce = 0;                // mN
     double minDisplacement = 0, maxDisplacement = 0;  // mm: -maxNegativeDisp, maxPositiveDisp
     double maxDisplacementVariation = 0;              // mm per sample
-};
-
-// What the controller is told the effector is: positions of the effector rows (the layout of
-// ConstraintSpace::deltaE: 3 rows per point, or one per used direction, effectors in scene order).
-struct EffectorMeasurement {
-    double time = 0;       // s, when it was measured
-    Eigen::VectorXd rows;  // mm
-};
-
-// Where measurements come from: the boundary a hardware bridge would implement (a sensor driver).
-class MeasurementSource {
-public:
-    virtual ~MeasurementSource() = default;
-    // "ideal plant (the observer's delta_e)", for messages.
-    virtual std::string describe() const = 0;
-    // The measurement at sample k; `observer` is the model's constraint space at k.
-    virtual EffectorMeasurement measure(const SampleInfo& sample, const ConstraintSpace& observer) = 0;
-};
-
-// The ideal plant: plant = observer, no noise. The measurement is the observer's delta_e.
-class ObserverAsPlant final : public MeasurementSource {
-public:
-    std::string describe() const override { return "ideal plant (the observer's delta_e)"; }
-    EffectorMeasurement measure(const SampleInfo& sample, const ConstraintSpace& observer) override {
-        return {sample.time, observer.deltaE};
-    }
 };
 
 // What a law sees at sample k. Sizes: m actuators, e effector rows.
@@ -102,6 +81,12 @@ public:
     Link<Goal> goal{this, "goal", "Goal",
                     "Goal of the effector points: an EffectorGoal, CircleTrajectory or WaypointTrajectory (default: the "
                     "PositionEffectors' effectorGoal)"};
+    Link<EffectorSensor> sensor{this, "sensor", "EffectorSensor",
+                                "Where the measurement y_k comes from: a MotionCaptureSensor (or a real sensor's driver) (default: the "
+                                "ideal plant, the observer's own delta_e)"};
+    Link<ActuatorDriver> plant{this, "plant", "ActuatorDriver",
+                               "Where the commands go besides the observer: a ServoCablePlant (or a real robot's driver), one "
+                               "command per cable (default: none, the observer is the plant)"};
 
     void init(Scene& scene) override;
     void addToSystem(SystemBuilder& builder) override;
@@ -109,7 +94,7 @@ public:
 
     // The law of one run.
     virtual std::unique_ptr<ControlLaw> makeLaw() const = 0;
-    // The measurement of one run (default: ObserverAsPlant).
+    // The measurement of one run (the sensor's, default: ObserverAsPlant).
     virtual std::unique_ptr<MeasurementSource> makeMeasurementSource(const RunContext& context) const;
 
     const ConstraintSolver& getSolver() const { return *solver_; }
@@ -130,6 +115,7 @@ struct ControlSample {
     Eigen::VectorXd measured, goal;        // y_k, y_d (e rows, mm)
     double errorNorm = 0;                  // |y_k - y_d|, mm
     std::vector<ActuatorCommand> commands; // sent for sample k+1 (after clamping)
+    std::vector<ActuatorCommand> plantCommands;  // sent to the plant (empty without one): displacement targets for servo drivers
     std::vector<bool> clamped;             // per actuator: the law's command was clamped to a limit
     bool saturated = false;                // a command clamped, or the solver held an actuator at a limit at k
 };
@@ -158,6 +144,7 @@ private:
     ConstraintSolverTask* solverTask_ = nullptr;  // found at the first sample
     std::unique_ptr<ControlLaw> law_;
     std::unique_ptr<MeasurementSource> measurement_;
+    std::unique_ptr<CommandSink> plant_;  // nullptr without a plant
     std::vector<ControlSample> history_;
     ControlStatistics statistics_;
 };

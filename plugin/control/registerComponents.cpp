@@ -1,9 +1,12 @@
 #include "control/registerComponents.h"
 
 #include "control/CircleTrajectory.h"
+#include "control/ControllerMonitor.h"
 #include "control/EffectorGoal.h"
+#include "control/MotionCaptureSensor.h"
 #include "control/ObserverClosedLoopController.h"
 #include "control/OpenLoopController.h"
+#include "control/ServoCablePlant.h"
 #include "control/WaypointTrajectory.h"
 
 namespace soro {
@@ -16,6 +19,9 @@ void registerControlComponents(Registry& r) {
     r.add<EffectorGoal>("EffectorGoal", "A fixed goal position per effector point");
     r.add<CircleTrajectory>("CircleTrajectory", "A goal moving on a circle: center + radius (cos, sin) of 2 pi t / period");
     r.add<WaypointTrajectory>("WaypointTrajectory", "A goal through CSV waypoints t,x,y,z, linearly interpolated");
+    r.add<ControllerMonitor>("ControllerMonitor", "Writes a controller's samples as CSV: measured and desired effector rows, error, lambda and delta_a per cable, saturation flag");
+    r.add<ServoCablePlant>("ServoCablePlant", "The simulated robot's servo-driven cables: the controller's displacement targets set on the plant's ConstraintSolver");
+    r.add<MotionCaptureSensor>("MotionCaptureSensor", "Measures the plant's effector rows with seeded Gaussian noise (sigma, mm)");
 }
 
 }  // namespace soro

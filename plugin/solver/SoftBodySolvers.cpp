@@ -73,6 +73,15 @@ public:
         }
         stepFactorIsCurrent_ = true;
     }
+    int getSubsteps() const override { return solver_.substeps.get(); }
+    void freeMotionSubstep(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& load) override {
+        try {
+            euler_.step(x, v, load, h_);
+        } catch (const fem::NewtonError& e) {
+            throw std::runtime_error(solver_.describe() + ": " + e.what() + "; the last good state is kept");
+        }
+        stepFactorIsCurrent_ = true;
+    }
     // After a step: the A of that step (the linearized step is exact in it); otherwise A at x.
     fem::CholmodSolver& updOperatorFactor(const Eigen::VectorXd& x) override {
         if (!stepFactorIsCurrent_) {

@@ -19,6 +19,11 @@ public:
     // Advances (x, v) over one sample under `load` (f_ext plus constraint forces, 3n, mN).
     // Throws std::runtime_error naming the solver when it fails (the state is then unchanged).
     virtual void freeMotion(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& load) = 0;
+    // Sub-stepped steppers (EulerImplicitSolver substeps > 1): the sample as getSubsteps() steps,
+    // each advanced by freeMotionSubstep, so that the constraint solver can solve the actuation and
+    // correct after every one (the tensions then act on every substep, not only the last).
+    virtual int getSubsteps() const { return 1; }
+    virtual void freeMotionSubstep(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& load) { freeMotion(x, v, load); }
     // The factor of the operator at the configuration freeMotion reached (refactoring if needed).
     virtual fem::CholmodSolver& updOperatorFactor(const Eigen::VectorXd& x) = 0;
     // Applies a correction dx found in constraint space.

@@ -1,1 +1,3 @@
 soro_add_test(control_tests test_control.cpp test_goals.cpp)
+soro_add_test(plant_tests test_plant.cpp)
+soro_add_test(controller_monitor_tests test_controller_monitor.cpp)

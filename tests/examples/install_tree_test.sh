@@ -14,4 +14,12 @@ test -f "$work/plugin/libsoro_example_plugin.so"
 # The installed soro command runs the example scene with the plugin built out of tree.
 LD_LIBRARY_PATH="$work/prefix/lib" "$work/prefix/bin/soro" check "$source_dir/examples/plugin/damped_pendulum.xml" \
     --plugin-path "$work/plugin"
-echo "installed soro found by find_package(soro); example plugin built and loaded"
+# The controller plugin the same way; its scene's RequiredPlugin path pointed at the out-of-tree build.
+cmake -S "$source_dir/examples/controller_plugin" -B "$work/pi" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+      -DCMAKE_PREFIX_PATH="$work/prefix" > "$work/configure-pi.log"
+cmake --build "$work/pi" > "$work/build-pi.log"
+test -f "$work/pi/libsoro_pi_controller.so"
+LD_LIBRARY_PATH="$work/prefix/lib" "$work/prefix/bin/soro" run "$source_dir/examples/controller_plugin/pi_beam.xml" --samples 20 \
+    --quiet --output "$work/pi-out" --set "soro_pi_controller.path=$work/pi/libsoro_pi_controller.so"
+test -s "$work/pi-out/control.csv"
+echo "installed soro found by find_package(soro); example plugin and controller plugin built and loaded"
