@@ -17,6 +17,7 @@
 #include <cmath>
 #include <limits>
 #include <ostream>
+#include <stdexcept>
 
 namespace soro {
 
@@ -125,6 +126,12 @@ public:
     Phase getPhase() const override { return Phase::Solve; }
     const ConstraintSpace& getConstraintSpace() const override { return space_; }
     void setCommand(int actuator, const ActuatorCommand& command) override { commands_.at(actuator) = command; }
+    void setExternalLoad(const Eigen::VectorXd& f) override {
+        if (f.size() != component_.getSolver().getExternalForce().size())
+            throw std::invalid_argument(component_.describe() + ": an external load of " + std::to_string(f.size()) + " values for " +
+                                        std::to_string(component_.getSolver().getExternalForce().size()) + " DOFs");
+        externalLoad_ = f;
+    }
 
     void atSample(const SampleInfo& sample, SimTK::State& state) override {
         const MechanicalObject& body = component_.getSolver().getBody();
@@ -153,7 +160,7 @@ public:
                 samplesOnFactor_ = 0;
                 space_.refactored = true;
             }
-        } else if (stepper_->calcResidual(x, component_.getSolver().getExternalForce(), r)) {
+        } else if (stepper_->calcResidual(x, calcExternalForce(), r)) {
             // Quasi-static: Newton on the coupled problem f_ext + f(x) + H(x)^T lambda = 0 with the
             // actuator conditions; its first iteration is the free motion of design.md with the
             // tensions held, each one solves the box QP on the linearization (Eq. 4-5, 9).
@@ -162,7 +169,7 @@ public:
             // Dynamic, one linearized implicit step with the tensions held on the factor held
             // (refreshed at x_k when refactorEvery / refactorDisplacement say so), then the
             // correction with that same A (Eq. 9).
-            Eigen::VectorXd load = component_.getSolver().getExternalForce();
+            Eigen::VectorXd load = calcExternalForce();
             if (m > 0) load += calcActuatorRows(x).transpose() * lambdaPrev;
             const Eigen::VectorXd xStart = x;
             if (needsRefactor(x)) {
@@ -194,7 +201,7 @@ public:
             }
         } else if (stepper_->getSubsteps() == 1) {
             // Dynamic: one implicit step with the tensions held, then the correction in A (Eq. 9).
-            Eigen::VectorXd load = component_.getSolver().getExternalForce();
+            Eigen::VectorXd load = calcExternalForce();
             if (m > 0) load += calcActuatorRows(x).transpose() * lambdaPrev;
             {
                 PhaseTimer timer(space_.timing.freeMotion);
@@ -214,7 +221,7 @@ public:
             // the correcting tension substeps times over and diverges with displacement targets.
             for (int s = 0; s < stepper_->getSubsteps(); ++s) {
                 const Eigen::VectorXd lambdaStart = lambda;
-                Eigen::VectorXd load = component_.getSolver().getExternalForce();
+                Eigen::VectorXd load = calcExternalForce();
                 if (m > 0) load += calcActuatorRows(x).transpose() * lambdaStart;
                 {
                     PhaseTimer timer(space_.timing.freeMotion);
@@ -254,6 +261,13 @@ public:
     }
 
 private:
+    // f_ext of the solver (gravity, constant loads) plus the run's external load, if any.
+    Eigen::VectorXd calcExternalForce() const {
+        const Eigen::VectorXd& fixed = component_.getSolver().getExternalForce();
+        return externalLoad_.size() ? Eigen::VectorXd(fixed + externalLoad_) : fixed;
+    }
+    Eigen::VectorXd externalLoad_;  // setExternalLoad (3n, mN); empty: none
+
     // Factor reuse: refactor before this sample's step?
     bool needsRefactor(const Eigen::VectorXd& x) const {
         if (xRefactored_.size() != x.size() || samplesOnFactor_ >= component_.refactorEvery.get()) return true;
@@ -438,7 +452,7 @@ private:
     // Converged when ||dx||_inf <= tolerance; W and delta_free are those of the last iteration.
     void solveCoupled(Eigen::VectorXd& x, Eigen::VectorXd& lambda, const Eigen::VectorXd& deltaAPrev, const SampleInfo& sample) {
         const int m = static_cast<int>(commands_.size());
-        const Eigen::VectorXd& fext = component_.getSolver().getExternalForce();
+        const Eigen::VectorXd& fext = calcExternalForce();
         std::vector<double> history;
         Eigen::VectorXd r, z;
         for (int iteration = 1; iteration <= component_.newtonIterations.get(); ++iteration) {

@@ -91,6 +91,10 @@ public:
     virtual const ConstraintSpace& getConstraintSpace() const = 0;
     // The command of actuator i for the next samples (until changed).
     virtual void setCommand(int actuator, const ActuatorCommand& command) = 0;
+    // A nodal load f (3n, mN, the body's DOFs) added to the solver's f_ext from the next sample on
+    // (until changed), for loads that vary during a run (control/RigidBallDisturbance.h). Zero
+    // at the start of a run.
+    virtual void setExternalLoad(const Eigen::VectorXd& f) = 0;
 };
 
 }  // namespace soro

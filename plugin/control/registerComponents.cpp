@@ -6,6 +6,7 @@
 #include "control/MotionCaptureSensor.h"
 #include "control/ObserverClosedLoopController.h"
 #include "control/OpenLoopController.h"
+#include "control/RigidBallDisturbance.h"
 #include "control/ServoCablePlant.h"
 #include "control/WaypointTrajectory.h"
 
@@ -22,6 +23,8 @@ void registerControlComponents(Registry& r) {
     r.add<ControllerMonitor>("ControllerMonitor", "Writes a controller's samples as CSV: measured and desired effector rows, error, lambda and delta_a per cable, saturation flag");
     r.add<ServoCablePlant>("ServoCablePlant", "The simulated robot's servo-driven cables: the controller's displacement targets set on the plant's ConstraintSolver");
     r.add<MotionCaptureSensor>("MotionCaptureSensor", "Measures the plant's effector rows with seeded Gaussian noise (sigma, mm)");
+    r.add<RigidBallDisturbance>("RigidBallDisturbance",
+                                "An unmodelled ball on a string hanging from the plant's effector: a pendulum whose pull loads the plant");
 }
 
 }  // namespace soro

@@ -1,0 +1,179 @@
+// RigidBallDisturbance (control/RigidBallDisturbance.h): the unmodelled ball hanging from the
+// plant's effector. References: the small-angle period 2 pi sqrt(L / g) of a simple pendulum, the
+// static tension m g of a hanging mass, and the same plant loaded by a ConstantForceField of m g on
+// the effector's node (the static answer the ball must converge to); bad attributes.
+#include "ControlBeam.h"
+
+#include "control/RigidBallDisturbance.h"
+#include "softbody/MechanicalObject.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+using namespace soro;
+using namespace soro::test;
+
+namespace {
+
+const Vec3 kGravity(0, 0, -9810);  // mm/s^2
+
+// The plant alone (the control beam, quasi-static or dynamic, 1 g along -z) with `extra` in its
+// node (a RigidBallDisturbance, a ConstantForceField, or nothing) and its tip effector at (100 5 5),
+// a node of the 10 x 2 x 2 mesh.
+std::string plantScene(const std::string& extra, const std::string& solver = "<StaticSolver/>") {
+    return R"(<Node name="root" gravity="0 0 -9810" dt="0.03">
+    <Node name="Plant">
+        <MeshLoader name="loader" filename=")" +
+           controlBeamMesh() + R"("/>
+        <MeshTopology name="topology" src="@loader"/>
+        <MechanicalObject name="dofs" src="@loader"/>
+        <TetrahedronFEMForceField method="small" youngModulus="150" poissonRatio="0.45"/>
+        <UniformMass totalMass="0.01"/>
+        <BoxROI name="clamp" box="-1 -1 -1 0.001 11 11"/>
+        <FixedConstraint indices="@clamp.indices"/>
+        )" + solver + R"(
+        <ConstraintSolver name="constraints" tolerance="1e-10"/>
+        )" + extra + R"(
+        <Node name="Tip">
+            <MechanicalObject name="points" position="100 5 5"/>
+            <PositionEffector name="tip" effectorGoal="100 5 5"/>
+            <BarycentricMapping/>
+        </Node>
+    </Node>
+</Node>
+)";
+}
+
+// Runs `samples` samples; returns the tip position at each (0, 1, ...).
+std::vector<Eigen::VectorXd> runTip(Scene& scene, Simulation& simulation, long samples) {
+    std::vector<Eigen::VectorXd> tip;
+    RunOptions options;
+    options.samples = samples;
+    options.outputDirectory = freshDirectory("ball").string();
+    const Component* plant = scene.findComponent("Plant/constraints");
+    options.progress = [&](const SampleInfo&, long) {
+        tip.push_back(dynamic_cast<ConstraintSolverTask*>(simulation.findTask(*plant))->getConstraintSpace().deltaE);
+    };
+    simulation.run(options);
+    return tip;
+}
+
+std::vector<Eigen::VectorXd> runTip(const std::string& xml, long samples) {
+    auto scene = Scene::loadText(xml, "ball.xml");
+    Simulation simulation(*scene);
+    return runTip(*scene, simulation, samples);
+}
+
+}  // namespace
+
+// ---- The pendulum alone ----
+
+TEST(RigidBall, FixedPivotSwingsWithTheSmallAnglePeriod) {
+    // L = 100 mm, 3 degrees of swing, h = 0.1 ms: the period from the zero crossings of x over 10
+    // swings against 2 pi sqrt(L / g) = 0.6344 s (the amplitude correction theta0^2 / 16 is 2e-4).
+    const double length = 100, mass = 0.05, angle = 3 * M_PI / 180, h = 1e-4;
+    const Vec3 pivot(1, 2, 3);
+    BallState ball;
+    ball.position = pivot + length * Vec3(std::sin(angle), 0, -std::cos(angle));
+    std::vector<double> crossings;  // downward crossings of x = pivot x
+    double t = 0, previous = ball.position.x() - pivot.x();
+    while (crossings.size() < 11 && t < 20) {
+        stepBall(ball, pivot, mass, length, kGravity, h);
+        t += h;
+        const double x = ball.position.x() - pivot.x();
+        if (previous > 0 && x <= 0) crossings.push_back(t - h * x / (x - previous));
+        previous = x;
+    }
+    ASSERT_EQ(crossings.size(), 11u);
+    const double period = (crossings.back() - crossings.front()) / 10, reference = 2 * M_PI * std::sqrt(length / kGravity.norm());
+    std::printf("pendulum period %.5f s, small-angle reference %.5f s (%.3f%%)\n", period, reference, 100 * (period / reference - 1));
+    EXPECT_NEAR(period / reference, 1.0, 0.01);
+    // The string keeps its length.
+    EXPECT_NEAR((ball.position - pivot).norm(), length, 1e-9);
+}
+
+TEST(RigidBall, StaticTensionIsTheWeight) {
+    // Hanging still below the pivot, the pull on the pivot is m g (mN) at every step.
+    const double length = 40, mass = 0.02;
+    const Vec3 pivot(0, 0, 0);
+    BallState ball;
+    ball.position = pivot + Vec3(0, 0, -length);
+    for (int s = 0; s < 1000; ++s) {
+        const Vec3 pull = stepBall(ball, pivot, mass, length, kGravity, 1e-3);
+        ASSERT_LT((pull - mass * kGravity).norm(), 1e-9 * mass * kGravity.norm()) << s;
+    }
+    EXPECT_LT((ball.position - Vec3(0, 0, -length)).norm(), 1e-9);
+    EXPECT_LT(ball.velocity.norm(), 1e-9);
+}
+
+// ---- The ball on the plant ----
+
+TEST(RigidBall, PlantSagsUnderTheBallAsUnderItsWeight) {
+    // The dynamic plant (backward Euler, Rayleigh damping) under gravity; a 0.5 g ball on 50 mm of
+    // string at the tip, starting still: the tip sags further, by what a ConstantForceField of
+    // m g on the tip node gives (the static answer of the same model), once the ball's bounce on
+    // the beam has died out. (On a quasi-static plant the ball bounces forever: nothing damps it.
+    // A 2 g ball, near the beam's effective mass at the tip, chatters: the explicit coupling's
+    // added-mass limit, see RigidBallDisturbance.h.) Measured: sag 24.1154 mm bare, 27.2318 mm
+    // with the ball, 27.2357 mm with m g on the tip node.
+    const double mass = 0.0005;
+    const long samples = 300;
+    const std::string solver = R"(<EulerImplicitSolver rayleighMass="2" rayleighStiffness="0.05" substeps="4"/>)";
+    const auto bare = runTip(plantScene("", solver), samples);
+    const auto ball = runTip(plantScene(R"(<RigidBallDisturbance name="ball" effector="@Tip/tip" mass="0.0005" length="50"/>)", solver), samples);
+    // The tip node's index in the plant's mesh.
+    auto scene = Scene::loadText(plantScene(""), "ball.xml");
+    const auto& rest = dynamic_cast<const MechanicalObject&>(*scene->findComponent("Plant/dofs")).getRestPositions();
+    int tipNode = -1;
+    for (int i = 0; i < static_cast<int>(rest.size() / 3); ++i)
+        if ((rest.segment<3>(3 * i) - Eigen::Vector3d(100, 5, 5)).norm() < 1e-9) tipNode = i;
+    ASSERT_GE(tipNode, 0);
+    const Vec3 weight = mass * kGravity;
+    const auto loaded = runTip(plantScene(R"(<ConstantForceField indices=")" + std::to_string(tipNode) + R"(" forces=")" +
+                                          formatValue(weight.x()) + " " + formatValue(weight.y()) + " " + formatValue(weight.z()) + R"("/>)", solver),
+                               samples);
+    const double sagBare = 5 - bare.back()[2], sagBall = 5 - ball.back()[2], sagLoaded = 5 - loaded.back()[2];
+    std::printf("tip sag: bare %.4f mm, with the ball %.4f mm, with m g on the tip node %.4f mm\n", sagBare, sagBall, sagLoaded);
+    EXPECT_GT(sagBall, sagBare + 0.5 * (sagLoaded - sagBare));
+    EXPECT_NEAR(sagBall - sagBare, sagLoaded - sagBare, 0.01 * (sagLoaded - sagBare));
+    EXPECT_LT((ball.back() - loaded.back()).norm(), 0.01 * (sagLoaded - sagBare));
+}
+
+TEST(RigidBall, StateIsRestoredByReset) {
+    // A swinging ball on a dynamic plant: a rerun after reset() is identical (the ball is State).
+    const std::string xml = plantScene(R"(<RigidBallDisturbance name="ball" effector="@Tip/tip" mass="0.0005" length="50" initialAngle="10"/>)",
+                                       R"(<EulerImplicitSolver rayleighStiffness="0.05" substeps="4"/>)");
+    auto scene = Scene::loadText(xml, "ball.xml");
+    Simulation simulation(*scene);
+    const auto first = runTip(*scene, simulation, 40);
+    simulation.reset();
+    const auto second = runTip(*scene, simulation, 40);
+    ASSERT_EQ(first.size(), second.size());
+    for (size_t k = 0; k < first.size(); ++k) EXPECT_EQ(first[k], second[k]) << k;
+    // The swing moves the tip sideways (x), the bare plant's tip does not.
+    double sway = 0;
+    for (const auto& y : first) sway = std::max(sway, std::abs(y[0] - first[1][0]));
+    EXPECT_GT(sway, 1e-4);
+}
+
+// ---- Bad attributes ----
+
+TEST(RigidBall, BadInput) {
+    auto expect = [](const std::string& ball, const std::string& token, const std::string& fragment) {
+        const std::string xml = plantScene(ball);
+        const size_t at = xml.find(token);
+        ASSERT_NE(at, std::string::npos) << token;
+        const int line = 1 + static_cast<int>(std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+        const int column = static_cast<int>(at - xml.rfind('\n', at));
+        expectSceneError(xml, line, column, fragment);
+    };
+    expect(R"(<RigidBallDisturbance name="ball" effector="@Tip/tip" mass="0" length="50"/>)", "mass=",
+           "RigidBallDisturbance 'ball': attribute 'mass'");
+    expect(R"(<RigidBallDisturbance name="ball" effector="@Tip/tip" mass="-0.1" length="50"/>)", "mass=", "attribute 'mass'");
+    expect(R"(<RigidBallDisturbance name="ball" effector="@Tip/tip" mass="0.02" length="0"/>)", "length=",
+           "RigidBallDisturbance 'ball': attribute 'length'");
+    expect(R"(<RigidBallDisturbance name="ball" effector="@Tip/tip" mass="0.02" length="-5"/>)", "length=", "attribute 'length'");
+    expect(R"(<RigidBallDisturbance name="ball" effector="@Tip/tip" point="1"/>)", "point=", "attribute 'point'");
+    expect(R"(<RigidBallDisturbance name="ball" effector="@constraints"/>)", "effector=", "attribute 'effector'");
+}
