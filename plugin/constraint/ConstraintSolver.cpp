@@ -199,26 +199,13 @@ public:
                 const Eigen::VectorXd dLambda = lambda - lambdaPrev;
                 stepper_->correct(x, v, Y.size() ? Eigen::VectorXd(Y * dLambda) : Eigen::VectorXd(held_.Z * (ha.transpose() * dLambda)));
             }
-        } else if (stepper_->getSubsteps() == 1) {
-            // Dynamic: one implicit step with the tensions held, then the correction in A (Eq. 9).
-            Eigen::VectorXd load = calcExternalForce();
-            if (m > 0) load += calcActuatorRows(x).transpose() * lambdaPrev;
-            {
-                PhaseTimer timer(space_.timing.freeMotion);
-                stepper_->freeMotion(x, v, load);
-            }
-            Eigen::MatrixXd Y = linearize(x, nullptr);
-            if (m > 0) {
-                PhaseTimer timer(space_.timing.actuation);
-                lambda = solveTensions(lambdaPrev, constraints.deltaA);
-                stepper_->correct(x, v, Y * (lambda - lambdaPrev));
-            }
         } else {
-            // Dynamic, sub-stepped: each substep is the step above (free motion with the current
-            // tensions held, W with that substep's A, actuation, correction), so the tensions act on
-            // every substep; the commands and the rate limit (from delta_a,k) are the sample's.
-            // Holding the tensions over all substeps and correcting only in the last one applies
-            // the correcting tension substeps times over and diverges with displacement targets.
+            // Dynamic: per substep (one unless the solver sub-steps), an implicit step with the
+            // current tensions held, W with that step's A, the actuation, the correction in A
+            // (Eq. 9), so the tensions act on every substep; the commands and the rate limit (from
+            // delta_a,k) are the sample's. Holding the tensions over all substeps and correcting
+            // only in the last one applies the correcting tension substeps times over and diverges
+            // with displacement targets.
             for (int s = 0; s < stepper_->getSubsteps(); ++s) {
                 const Eigen::VectorXd lambdaStart = lambda;
                 Eigen::VectorXd load = calcExternalForce();
