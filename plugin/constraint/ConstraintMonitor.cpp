@@ -31,16 +31,6 @@ nlohmann::ordered_json toJson(const Eigen::MatrixXd& A) {
 
 nlohmann::ordered_json toJson(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
-// Component names, or paths where a name occurs twice in the list.
-template <class T>
-std::vector<std::string> uniqueNames(const std::vector<const T*>& components) {
-    std::map<std::string, int> uses;
-    for (const T* c : components) ++uses[c->getName()];
-    std::vector<std::string> names;
-    for (const T* c : components) names.push_back(uses[c->getName()] > 1 ? c->getPath() : c->getName());
-    return names;
-}
-
 class ConstraintMonitorTask : public SampleTask {
 public:
     ConstraintMonitorTask(const ConstraintMonitor& component, const RunContext& context)

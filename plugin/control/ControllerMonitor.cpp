@@ -27,16 +27,6 @@ void ControllerMonitor::init(Scene&) {
 
 namespace {
 
-// Component names, or paths where a name occurs twice in the list.
-template <class T>
-std::vector<std::string> uniqueNames(const std::vector<const T*>& components) {
-    std::map<std::string, int> uses;
-    for (const T* c : components) ++uses[c->getName()];
-    std::vector<std::string> names;
-    for (const T* c : components) names.push_back(uses[c->getName()] > 1 ? c->getPath() : c->getName());
-    return names;
-}
-
 // The effector rows' names, in ConstraintSpace::deltaE order.
 std::vector<std::string> effectorRowNames(const ConstraintSolver& solver) {
     const std::vector<std::string> names = uniqueNames(solver.getEffectors());
@@ -55,12 +45,6 @@ std::vector<std::string> effectorRowNames(const ConstraintSolver& solver) {
             }
     }
     return rows;
-}
-
-std::string number(double v) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%.17g", v);
-    return text;
 }
 
 class ControllerMonitorTask : public SampleTask {
@@ -93,10 +77,17 @@ public:
         const ConstraintSpace& space = solverTask_->getConstraintSpace();
 
         // One row, formatted whole, written and flushed.
-        std::string row = std::to_string(sample.index) + "," + number(sample.time);
-        for (Eigen::Index i = 0; i < s.measured.size(); ++i) row += "," + number(s.measured[i]) + "," + number(s.goal[i]);
-        row += "," + number(s.errorNorm);
-        for (Eigen::Index i = 0; i < space.lambda.size(); ++i) row += "," + number(space.lambda[i]) + "," + number(space.deltaA[i]);
+        std::string row = std::to_string(sample.index);
+        appendNumber(row, sample.time);
+        for (Eigen::Index i = 0; i < s.measured.size(); ++i) {
+            appendNumber(row, s.measured[i]);
+            appendNumber(row, s.goal[i]);
+        }
+        appendNumber(row, s.errorNorm);
+        for (Eigen::Index i = 0; i < space.lambda.size(); ++i) {
+            appendNumber(row, space.lambda[i]);
+            appendNumber(row, space.deltaA[i]);
+        }
         row += s.saturated ? ",1\n" : ",0\n";
         file_.write(row);
     }

@@ -15,6 +15,7 @@
 #include "core/Attribute.h"
 #include "core/Diagnostics.h"
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -114,6 +115,17 @@ bool Link<T>::bind(Component* target) {
 template <class T>
 Component* Link<T>::getTargetComponent() const {
     return target_;
+}
+
+// Component names, or their paths where a name occurs twice in the list (column and key names of
+// the monitors).
+template <class T>
+std::vector<std::string> uniqueNames(const std::vector<const T*>& components) {
+    std::map<std::string, int> uses;
+    for (const T* c : components) ++uses[c->getName()];
+    std::vector<std::string> names;
+    for (const T* c : components) names.push_back(uses[c->getName()] > 1 ? c->getPath() : c->getName());
+    return names;
 }
 
 }  // namespace soro
