@@ -4,7 +4,6 @@
 #include "constraint/PositionEffector.h"
 #include "io/WriteState.h"
 
-#include <cstdio>
 #include <map>
 #include <stdexcept>
 
