@@ -10,7 +10,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libsimbody-dev libeigen3-dev libsuitesparse-dev libopenblas-dev
   libassimp-dev libpugixml-dev zlib1g-dev libcli11-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev libbenchmark-dev python3
+  libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -10,7 +10,7 @@ function(soro_add_test name)
     SORO_BINARY_DIR="${PROJECT_BINARY_DIR}"
     SORO_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_BINARY_DIR} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "OPENBLAS_NUM_THREADS=1;OMP_THREAD_LIMIT=1")
+    PROPERTIES ENVIRONMENT "OPENBLAS_NUM_THREADS=1\\;OMP_THREAD_LIMIT=1")
 endfunction()
 
 # soro_add_numerics_test(NAME LIB sources...): a test of one numerics library alone (no Simbody).
@@ -21,10 +21,10 @@ function(soro_add_numerics_test name lib)
     SORO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SORO_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_BINARY_DIR} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "OPENBLAS_NUM_THREADS=1;OMP_THREAD_LIMIT=1")
+    PROPERTIES ENVIRONMENT "OPENBLAS_NUM_THREADS=1\\;OMP_THREAD_LIMIT=1")
 endfunction()
 
-foreach(area core multibody softbody constraint control mesh fem examples validation io)
+foreach(area core multibody softbody constraint control mesh fem examples validation io experiments)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

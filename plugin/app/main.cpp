@@ -2,8 +2,10 @@
 //   soro run SCENE [--duration T | --samples N] [--output DIR] [--set PATH=VALUE ...] [--quiet]
 //   soro check SCENE
 //   soro components [NAME] [--format text|markdown]
-//   soro bench constraint SCENE [--samples N] [--set PATH=VALUE ...]   (per-phase cost of a sample)
+//   soro bench constraint SCENE [--samples N] [--solver PATH] [--set PATH=VALUE ...]   (per-phase cost of a sample)
+//   soro experiment paper [--output DIR] [--only cpc,opc,...] [--jobs N] [--set PATH=VALUE ...]   (Table I, Figures 3-5)
 // Exit codes: 0 success, 2 scene or usage error, 1 runtime failure.
+#include "PaperExperiment.h"
 #include "constraint/ConstraintSolver.h"
 #include "core/ComponentDocs.h"
 #include "core/Scene.h"
@@ -144,14 +146,19 @@ Figures summarize(std::vector<double> values) {
 // soro bench constraint: runs the scene and prints the wall time of each phase of its
 // ConstraintSolver's samples (ConstraintSpace::Timing), the factorizations, and with
 // checkCompliance the difference of W_ea from the exact one.
-int benchConstraintCommand(const CommonOptions& common, long samples, const std::string& perSample) {
+int benchConstraintCommand(const CommonOptions& common, long samples, const std::string& perSample, const std::string& solverPath) {
     std::unique_ptr<soro::Scene> scene = soro::Scene::loadFile(common.scene, makeSceneOptions(common));
     std::vector<const soro::ConstraintSolver*> solvers;
+    std::string paths;
     for (soro::Component* c : scene->getComponents())
-        if (auto* s = dynamic_cast<const soro::ConstraintSolver*>(c)) solvers.push_back(s);
+        if (auto* s = dynamic_cast<const soro::ConstraintSolver*>(c)) {
+            paths += (paths.empty() ? "" : ", ") + s->getPath();
+            if (solverPath.empty() || s->getPath() == solverPath || s->getPath() == "/" + solverPath) solvers.push_back(s);
+        }
     if (solvers.size() != 1) {
-        std::cerr << "soro: error: " << common.scene << ": bench constraint needs exactly one ConstraintSolver, found "
-                  << solvers.size() << "\n";
+        std::cerr << "soro: error: " << common.scene << ": bench constraint needs one ConstraintSolver"
+                  << (solverPath.empty() ? "" : " at --solver " + solverPath) << ", found " << solvers.size()
+                  << (paths.empty() ? "" : " (the scene has " + paths + "; choose one with --solver PATH)") << "\n";
         return 2;
     }
     const soro::ConstraintSolver& solver = *solvers.front();
@@ -163,7 +170,7 @@ int benchConstraintCommand(const CommonOptions& common, long samples, const std:
             std::cerr << "soro: error: cannot write " << perSample << "\n";
             return 2;
         }
-        std::fprintf(csv.get(), "sample,time,free_motion_ms,rows_ms,factorization_ms,compliance_ms,actuation_ms,total_ms,refactored,W_ea_error\n");
+        std::fprintf(csv.get(), "sample,time,free_motion_ms,rows_ms,factorization_ms,compliance_ms,actuation_ms,total_ms,refactored,W_ea_error,newton_iterations\n");
     }
     std::vector<double> freeMotion, rows, factorization, compliance, actuation, total, errors;
     long refactored = 0;
@@ -176,6 +183,7 @@ int benchConstraintCommand(const CommonOptions& common, long samples, const std:
         auto* task = dynamic_cast<const soro::ConstraintSolverTask*>(simulation.findTask(solver));
         if (!task) return;
         const soro::ConstraintSpace& space = task->getConstraintSpace();
+        if (space.sample != s.index) return;  // held at this sample (an observer sampled at a controller's period)
         freeMotion.push_back(space.timing.freeMotion);
         rows.push_back(space.timing.rows);
         factorization.push_back(space.timing.factorization);
@@ -185,9 +193,9 @@ int benchConstraintCommand(const CommonOptions& common, long samples, const std:
         if (space.refactored) ++refactored;
         if (!std::isnan(space.complianceError)) errors.push_back(space.complianceError);
         if (csv)
-            std::fprintf(csv.get(), "%ld,%.9g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%.6g\n", s.index, s.time, space.timing.freeMotion,
+            std::fprintf(csv.get(), "%ld,%.9g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%.6g,%d\n", s.index, s.time, space.timing.freeMotion,
                          space.timing.rows, space.timing.factorization, space.timing.compliance, space.timing.actuation,
-                         space.timing.total, space.refactored ? 1 : 0, space.complianceError);
+                         space.timing.total, space.refactored ? 1 : 0, space.complianceError, space.newtonIterations);
     };
     std::signal(SIGINT, requestStop);
     soro::RunSummary summary;
@@ -263,6 +271,24 @@ int main(int argc, char** argv) {
     benchConstraint->add_option("--samples", benchSamples, "Samples to run (default 200)")->check(CLI::PositiveNumber);
     std::string benchPerSample;
     benchConstraint->add_option("--per-sample", benchPerSample, "Also write every sample's figures to this CSV file");
+    std::string benchSolver;
+    benchConstraint->add_option("--solver", benchSolver, "Path of the ConstraintSolver measured, e.g. /Plant/constraints (needed when the scene has several)");
+
+    CLI::App* experiment = app.add_subcommand("experiment", "Reproduce a paper's experiments");
+    experiment->require_subcommand(1);
+    CLI::App* paper = experiment->add_subcommand(
+        "paper", "The six experiments of Zhang et al. 2016 (Table I, Figures 3-5) on the Diamond robot: scenes/paper/*.xml");
+    soro::app::ExperimentOptions experimentOptions;
+    experimentOptions.scenesDirectory = SORO_SCENES_DIR;
+    experimentOptions.plotScript = SORO_PLOT_PAPER_SCRIPT;
+    paper->add_option("--output", experimentOptions.outputDirectory, "Output directory (default soro-out/paper)");
+    paper->add_option("--only", experimentOptions.only, "Experiments to run (default all): cpc opc cpcd opcd ctc otc")->delimiter(',');
+    paper->add_option("--jobs", experimentOptions.jobs, "Experiments run at once, one thread each (default 1)")->check(CLI::PositiveNumber);
+    paper->add_option("--scenes", experimentOptions.scenesDirectory, "Folder holding paper/*.xml (default: this build's scenes/)");
+    std::vector<std::string> experimentSets;
+    paper->add_option("--set", experimentSets, "Override an attribute in every experiment, e.g. Plant/fem.youngModulus=126");
+    paper->add_flag("--no-figures", [&](std::int64_t) { experimentOptions.plotScript.clear(); }, "Do not make the PNG figures");
+    paper->add_flag("--quiet", experimentOptions.quiet, "No line per experiment");
 
     try {
         app.parse(argc, argv);
@@ -283,7 +309,13 @@ int main(int argc, char** argv) {
             std::printf("%s: ok (%zu components)\n", common.scene.c_str(), scene->getComponents().size());
             return 0;
         }
-        if (*benchConstraint) return benchConstraintCommand(common, benchSamples, benchPerSample);
+        if (*paper) {
+            CommonOptions sets;
+            sets.sets = experimentSets;
+            experimentOptions.scene = makeSceneOptions(sets);
+            return soro::app::runPaperExperiments(experimentOptions);
+        }
+        if (*benchConstraint) return benchConstraintCommand(common, benchSamples, benchPerSample, benchSolver);
         if (*components) {
             soro::Registry registry;
             soro::registerBuiltinComponents(registry);

@@ -132,8 +132,10 @@ public:
                                         std::to_string(component_.getSolver().getExternalForce().size()) + " DOFs");
         externalLoad_ = f;
     }
+    void setHold(bool hold) override { hold_ = hold; }
 
     void atSample(const SampleInfo& sample, SimTK::State& state) override {
+        if (hold_ && sample.index > 0) return;
         const MechanicalObject& body = component_.getSolver().getBody();
         SoftBodyState& bodyState = body.updState(state);
         ConstraintState& constraints = component_.updState(state);
@@ -254,6 +256,7 @@ private:
         return externalLoad_.size() ? Eigen::VectorXd(fixed + externalLoad_) : fixed;
     }
     Eigen::VectorXd externalLoad_;  // setExternalLoad (3n, mN); empty: none
+    bool hold_ = false;             // setHold
 
     // Factor reuse: refactor before this sample's step?
     bool needsRefactor(const Eigen::VectorXd& x) const {
@@ -375,7 +378,7 @@ private:
     // and delta_free = delta(x) + H z where z = A^-1 r is the Newton correction of a residual r
     // (none: z = 0). All right-hand sides in one multi-column solve.
     Eigen::MatrixXd linearize(const Eigen::VectorXd& x, const Eigen::VectorXd* residual, Eigen::VectorXd* z = nullptr,
-                              const Eigen::VectorXd* tensions = nullptr) {
+                              const Eigen::VectorXd* tensions = nullptr, bool refactor = true) {
         const int m = static_cast<int>(commands_.size());
         Eigen::MatrixXd Ha, He, J, G;
         {
@@ -387,7 +390,7 @@ private:
         fem::CholmodSolver* factorPointer;
         {
             PhaseTimer timer(space_.timing.factorization);
-            factorPointer = &stepper_->updOperatorFactor(x);
+            factorPointer = refactor ? &stepper_->updOperatorFactor(x) : &stepper_->updLastFactor();
         }
         fem::CholmodSolver& factor = *factorPointer;
         PhaseTimer timer(space_.timing.compliance);
@@ -449,18 +452,27 @@ private:
                 if (m > 0) load += calcActuatorRows(x).transpose() * lambda;
                 stepper_->calcResidual(x, load, r);
             }
-            Eigen::MatrixXd Y = linearize(x, &r, &z, &lambda);
+            const bool refactor = (iteration - 1) % component_.newtonRefactorEvery.get() == 0;
+            Eigen::MatrixXd Y = linearize(x, &r, &z, &lambda, refactor);
             Eigen::VectorXd lambdaNew = lambda;
             if (m > 0) {
                 PhaseTimer timer(space_.timing.actuation);
                 lambdaNew = solveTensions(lambda, deltaAPrev);
             }
             Eigen::VectorXd dx = z + Y * (lambdaNew - lambda);
-            x += dx;
-            lambda = lambdaNew;
+            // Damping: a correction larger than the previous one (the approximate corotational
+            // tangent overshooting: corrections alternating instead of shrinking) is halved, the
+            // tension change with it.
+            double step = 1.0;
+            if (!history.empty() && dx.lpNorm<Eigen::Infinity>() > history.back()) step = 0.5;
+            x += step * dx;
+            lambda += step * (lambdaNew - lambda);
+            dx *= step;
             space_.newtonIterations = iteration;
             history.push_back(dx.lpNorm<Eigen::Infinity>());
             if (!std::isfinite(history.back())) break;
+            // Diverging (corrections 100x the first): stop early, the caller may split the commands.
+            if (history.size() > 1 && history.back() > 100 * history.front()) break;
             if (history.back() <= component_.tolerance.get()) return;
         }
         std::string text;

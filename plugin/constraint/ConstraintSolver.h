@@ -48,6 +48,11 @@ public:
                             Check().atLeast(1)};
     Attr<int> newtonIterations{this, "newtonIterations", 50, "", "Quasi-static bodies: most Newton iterations per sample on the coupled problem",
                                Check().atLeast(1)};
+    Attr<int> newtonRefactorEvery{this, "newtonRefactorEvery", 1, "",
+                                  "Quasi-static bodies: refactor the tangent at every this many Newton iterations of a sample (1: "
+                                  "every one, full Newton); in between, the held factor (modified Newton: cheaper iterations; W "
+                                  "then uses the tangent of the sample's first iteration)",
+                                  Check().atLeast(1)};
     Attr<int> refactorEvery{this, "refactorEvery", 1, "",
                             "Dynamic bodies: factor the operator A at most every this many samples (1: every sample, exact); "
                             "in between the free motion and W use the last factor",
@@ -95,6 +100,10 @@ public:
     // (until changed), for loads that vary during a run (control/RigidBallDisturbance.h). Zero
     // at the start of a run.
     virtual void setExternalLoad(const Eigen::VectorXd& f) = 0;
+    // true: from the next sample on (until set false) the solver leaves its body and constraint
+    // space as they are: a quasi-static observer sampled at a controller's period, longer than
+    // the scene's dt (control/Controller.h). Commands set meanwhile wait for the next solve.
+    virtual void setHold(bool hold) = 0;
 };
 
 }  // namespace soro

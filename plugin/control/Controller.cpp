@@ -5,6 +5,7 @@
 #include "constraint/PositionEffector.h"
 #include "control/Goal.h"
 #include "core/Scene.h"
+#include "solver/StaticSolver.h"
 
 #include <Eigen/SVD>
 
@@ -72,6 +73,20 @@ void Controller::addToSystem(SystemBuilder&) {
             fail(plant, p->describe() + " drives " + std::to_string(p->getActuatorCount()) + " cables, but " + solver_->describe() +
                             " (the observer) has " + std::to_string(m) + " actuators");
     }
+    // Control samples: every n = period / dt samples from the first one at or after startTime.
+    const double dt = getNode()->getDt();
+    stride_ = 1;
+    if (period.get() > 0) {
+        const double n = period.get() / dt;
+        stride_ = std::lround(n);
+        if (stride_ < 1 || std::abs(n - static_cast<double>(stride_)) > 1e-9 * n)
+            fail(period, "the sampling period must be an integer multiple of the scene's dt (" + formatValue(dt) + " s), got " +
+                             formatValue(period.get()) + " s");
+        if (stride_ > 1 && !dynamic_cast<const StaticSolver*>(&solver_->getSolver()))
+            fail(period, "a period longer than the scene's dt needs a quasi-static observer (StaticSolver): " + solver_->describe() +
+                             " steps " + solver_->getSolver().describe() + " at every dt");
+    }
+    firstSample_ = static_cast<long>(std::ceil(startTime.get() / dt - 1e-9));
     // The actuators' limits, as the commands are clamped to them.
     limits_.clear();
     for (const CableBase* a : solver_->getActuators())
@@ -119,6 +134,9 @@ void ControllerTask::atSample(const SampleInfo& sample, SimTK::State&) {
         solverTask_ = dynamic_cast<ConstraintSolverTask*>(context_.findTask(component_.getSolver()));
         if (!solverTask_) throw std::runtime_error(component_.describe() + ": " + component_.getSolver().describe() + " has no task in this run");
     }
+    // Between control samples the observer holds (it solves at the control samples only).
+    solverTask_->setHold(!component_.isControlSample(sample.index + 1));
+    if (!component_.isControlSample(sample.index)) return;
     const ConstraintSpace& space = solverTask_->getConstraintSpace();
     const std::vector<ActuatorLimits>& limits = component_.getLimits();
     const int m = static_cast<int>(limits.size());
@@ -136,7 +154,7 @@ void ControllerTask::atSample(const SampleInfo& sample, SimTK::State&) {
     out.errorNorm = (out.measured - out.goal).norm();
 
     // The law's commands for sample k+1.
-    const ControlContext context{sample.index, sample.time, component_.getNode()->getDt(), measured, out.goal, space, limits};
+    const ControlContext context{sample.index, sample.time, component_.getSamplingPeriod(), measured, out.goal, space, limits};
     out.commands.assign(m, ActuatorCommand{ActuatorCommand::Kind::HoldForce, 0});
     law_->calcCommands(context, out.commands);
     if (static_cast<int>(out.commands.size()) != m)
@@ -165,6 +183,7 @@ void ControllerTask::atSample(const SampleInfo& sample, SimTK::State&) {
         out.saturated = out.saturated || out.clamped[i] || (i < static_cast<int>(space.saturated.size()) && space.saturated[i]);
         solverTask_->setCommand(i, c);
     }
+    out.saturated = out.saturated || law_->wereCommandsLimited();
 
     // The same commands to the plant; servo drivers get displacement targets (Eq. 8 with the
     // observer's W_aa: delta_a,k + W_aa (lambda_cmd - lambda_k), HoldForce being dlambda = 0).
@@ -182,7 +201,7 @@ void ControllerTask::atSample(const SampleInfo& sample, SimTK::State&) {
                                            ? out.commands[i]
                                            : ActuatorCommand{ActuatorCommand::Kind::Displacement, predicted[i]};
         }
-        plant_->send({sample.index, sample.time, out.plantCommands});
+        plant_->send({sample.index, sample.time, out.plantCommands, space.deltaA});
     }
 
     // Statistics.

@@ -1,7 +1,14 @@
 #pragma once
-// Controllers as components (Sec. III of the seed paper). A controller is called once per sample
-// k, in Phase::Control, after the ConstraintSolver (the observer) has computed sample k; it writes
-// the actuator commands that the solver applies at sample k+1. See docs/control.md.
+// Controllers as components (Sec. III of the seed paper). A controller is called once per control
+// sample k, in Phase::Control, after the ConstraintSolver (the observer) has computed sample k; it
+// writes the actuator commands that the solver applies at the next control sample. See
+// docs/control.md.
+//
+// Control samples: from `startTime` on, every `period` (the sampling period T, an integer multiple
+// n of the scene's dt; default: every sample). The observer (quasi-static) solves at the control
+// samples only (ConstraintSolverTask::setHold on the samples between), while a plant in another
+// node runs every dt: n steps of its own per control sample. Before startTime the controller does
+// nothing: the actuators hold their initial commands (initialForce) while the robot settles.
 //
 // The split follows the model / state rule: the Controller component holds the attributes (fixed
 // once the scene is built); the per-run ControlLaw it makes (makeLaw) holds whatever the law
@@ -13,7 +20,8 @@
 //   3. the law's commands (Force: lambda target, mN; Displacement: delta_a target, mm);
 //   4. saturation: Force targets clamped to [minForce, maxForce], Displacement targets to
 //      [-maxNegativeDisp, maxPositiveDisp] and to delta_a,k +- maxDispVariation; a sample is
-//      saturated when a command was clamped or the solver held an actuator at a limit at sample k.
+//      saturated when a command was clamped, the solver held an actuator at a limit at sample k,
+//      or the law reports that the limits kept it from its commands (wereCommandsLimited).
 //      Laws that build their targets from the current lambda_k / delta_a,k (as the observer laws
 //      do) cannot wind up: the targets never accumulate beyond the limits;
 //   5. setCommand() on the ConstraintSolverTask; with a `plant` (an ActuatorDriver) the same
@@ -72,6 +80,10 @@ class ControlLaw {
 public:
     virtual ~ControlLaw() = default;
     virtual void calcCommands(const ControlContext& context, std::vector<ActuatorCommand>& commands) = 0;
+    // Whether the last commands are not what the law wanted because of the actuators' limits,
+    // although within them (a law that distributes its effort inside the limits): the sample is
+    // then reported saturated, as when ControllerTask clamps a command.
+    virtual bool wereCommandsLimited() const { return false; }
 };
 
 // The base of every controller component. Derived classes declare their attributes and makeLaw().
@@ -88,9 +100,24 @@ public:
                                "Where the commands go besides the observer: a ServoCablePlant (or a real robot's driver), one "
                                "command per cable (default: none, the observer is the plant)"};
 
+    Attr<double> period{this, "period", 0.0, "s",
+                        "Sampling period T of the controller and its (quasi-static) observer: an integer multiple of the "
+                        "scene's dt (0: every sample)",
+                        Check().nonNegative()};
+    Attr<double> startTime{this, "startTime", 0.0, "s",
+                           "Time of the first control sample; before it the actuators hold their initial commands "
+                           "(initialForce), e.g. while the robot settles",
+                           Check().nonNegative()};
+
     void init(Scene& scene) override;
     void addToSystem(SystemBuilder& builder) override;
     std::unique_ptr<SampleTask> makeSampleTask(const RunContext& context) const override;
+
+    // Samples per control sample (n = period / dt) and the index of the first control sample.
+    long getSampleStride() const { return stride_; }
+    long getFirstSample() const { return firstSample_; }
+    bool isControlSample(long k) const { return k >= firstSample_ && (k - firstSample_) % stride_ == 0; }
+    double getSamplingPeriod() const { return static_cast<double>(stride_) * getNode()->getDt(); }
 
     // The law of one run.
     virtual std::unique_ptr<ControlLaw> makeLaw() const = 0;
@@ -106,6 +133,7 @@ public:
 private:
     const ConstraintSolver* solver_ = nullptr;
     std::vector<ActuatorLimits> limits_;
+    long stride_ = 1, firstSample_ = 0;
 };
 
 // One sample of a controller's run.

@@ -68,7 +68,9 @@ public:
             if (!controllerTask_) throw std::runtime_error(component_.describe() + ": " + controller.describe() + " has no task in this run");
             solverTask_ = &findConstraintSolverTask(component_, context_, controller.getSolver());
         }
-        // The controller's record of this sample (it ran in Phase::Control, before this).
+        // The controller's record of this sample (it ran in Phase::Control, before this); none
+        // between control samples (a controller period longer than dt) and before its startTime.
+        if (!controller.isControlSample(sample.index)) return;
         if (controllerTask_->getHistory().empty() || controllerTask_->getLast().sample != sample.index)
             throw std::runtime_error(component_.describe() + ": " + controller.describe() + " has no record of sample " +
                                      std::to_string(sample.index));

@@ -1,19 +1,50 @@
 #include "control/ObserverController.h"
 
 #include "constraint/JacobianAnalysis.h"
+#include "fem/BoxQP.h"
+
+#include <stdexcept>
 
 namespace soro {
 
 std::unique_ptr<ControlLaw> ObserverController::makeLaw() const { return std::make_unique<ObserverLaw>(*this); }
 
+Eigen::VectorXd ObserverLaw::distributeWithinLimits(const ControlContext& context, const Eigen::VectorXd& step,
+                                                    const Eigen::VectorXd& minimumNorm) {
+    limited_ = false;
+    const int m = context.actuatorCount();
+    Eigen::VectorXd lo(m), hi(m);
+    bool inside = true;
+    for (int i = 0; i < m; ++i) {
+        lo[i] = context.limits[i].minForce - context.lambda()[i];
+        hi[i] = context.limits[i].maxForce - context.lambda()[i];
+        inside = inside && minimumNorm[i] >= lo[i] && minimumNorm[i] <= hi[i];
+    }
+    if (inside) return minimumNorm;  // Eq. 18 as it is
+    // min |W dlambda - step|^2 + eps |dlambda|^2 within the limits (ObserverController.h).
+    const Eigen::MatrixXd& W = context.Wea();
+    Eigen::MatrixXd H = W.transpose() * W;
+    const double eps = 1e-9 * H.trace() / m;
+    H.diagonal().array() += eps;
+    const Eigen::VectorXd g = W.transpose() * step;
+    const fem::BoxQPResult result = fem::solveBoxQP(H, g, lo, hi);
+    if (!result.converged)
+        throw std::runtime_error(controller_.describe() + ": the bounded tension distribution did not converge at sample " +
+                                 std::to_string(context.sample));
+    limited_ = (W * result.lambda - step).norm() > 1e-6 * step.norm();
+    return result.lambda;
+}
+
 void ObserverLaw::calcCommands(const ControlContext& context, std::vector<ActuatorCommand>& commands) {
+    limited_ = false;
     const double mu = controller_.mu.get(), tolerance = controller_.rankTolerance.get();
     // The error e = y_k - y_d, y_k from the measurement or from the model.
     const Eigen::VectorXd error = controller_.selectOutput(context) - context.goal;
     const int m = context.actuatorCount();
     if (controller_.mode.get() == "force") {
         // Eq. 18: dlambda = -mu W_ea^+ e; lambda_{k+1} = lambda_k + dlambda.
-        const Eigen::VectorXd dLambda = -mu * calcPseudoInverse(context.Wea(), tolerance) * error;
+        Eigen::VectorXd dLambda = -mu * calcPseudoInverse(context.Wea(), tolerance) * error;
+        if (controller_.tensionDistribution.get() == "bounded") dLambda = distributeWithinLimits(context, -mu * error, dLambda);
         for (int i = 0; i < m; ++i) commands[i] = {ActuatorCommand::Kind::Force, context.lambda()[i] + dLambda[i]};
     } else {
         // Eq. 23: ddelta_a = -mu J^+ e with J = W_ea W_aa^+ (Eq. 12); delta_a,{k+1} = delta_a,k + ddelta_a.

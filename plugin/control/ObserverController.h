@@ -10,6 +10,16 @@
 // (or J) has full row rank, so V = e^T e decreases by mu (2 - mu) V (Eq. 22): stable for 0 < mu < 2.
 // lambda_k and delta_a,k are the solver's current values (not a sum kept by the law), so clamped
 // targets never wind up.
+//
+// Limits in force mode (tensionDistribution="bounded", the default): the paper assumes no
+// saturation. With one-sided cables, W_ea^+ e often asks a slack cable to push (lambda < 0); the
+// clamp then changes W_ea dlambda and the error no longer contracts as Eq. 22 says. With m > 3
+// cables W_ea has a null space (a pretension of all cables that does not move the effector), so
+// the law instead solves the small bounded least-squares problem
+//   min |W_ea dlambda + mu e|^2 + eps |dlambda|^2   s.t.  minForce <= lambda_k + dlambda <= maxForce
+// (fem::solveBoxQP on W_ea^T W_ea + eps I, eps = 1e-9 trace / m), whenever the minimum-norm
+// increment leaves the limits; it equals Eq. 18 where Eq. 18 stays inside them. A sample where
+// even that cannot give W_ea dlambda = -mu e (residual above 1e-6 |mu e|) is reported saturated.
 #include "control/Controller.h"
 
 namespace soro {
@@ -23,6 +33,11 @@ public:
                            Check().oneOf({"force", "displacement"})};
     Attr<double> rankTolerance{this, "rankTolerance", 1e-9, "",
                                "Pseudo-inverses drop singular values at or below rankTolerance x the largest one", Check().range(0, 1)};
+    Attr<std::string> tensionDistribution{
+        this, "tensionDistribution", "bounded", "",
+        "Force mode: bounded: where lambda_k - mu W_ea^+ e leaves [minForce, maxForce], the increment closest to W_ea dlambda = "
+        "-mu e (then of least norm) within the limits, using the actuators' redundancy; minimumNorm: W_ea^+ always, then clamped",
+        Check().oneOf({"bounded", "minimumNorm"})};
 
     std::unique_ptr<ControlLaw> makeLaw() const override;
     // y_k as this controller takes it: the measurement (closed loop) or the model (open loop).
@@ -34,9 +49,14 @@ class ObserverLaw final : public ControlLaw {
 public:
     explicit ObserverLaw(const ObserverController& controller) : controller_(controller) {}
     void calcCommands(const ControlContext& context, std::vector<ActuatorCommand>& commands) override;
+    bool wereCommandsLimited() const override { return limited_; }
 
 private:
     const ObserverController& controller_;
+    bool limited_ = false;
+    // The bounded increment (ObserverController.h) for the wanted step W_ea dlambda = step, or
+    // minimumNorm when that stays inside the force limits.
+    Eigen::VectorXd distributeWithinLimits(const ControlContext& context, const Eigen::VectorXd& step, const Eigen::VectorXd& minimumNorm);
 };
 
 }  // namespace soro

@@ -70,10 +70,17 @@ public:
 // The commands issued after sample k, to hold over [t_k, t_k+1]: one per cable, in the order of
 // the observer's actuators. Kind::Displacement: a shortening target delta_a (mm); Kind::Force: a
 // tension target lambda (mN), only to drivers that acceptForces().
+//
+// Displacement targets are in the model's frame (delta_a = L0 - L of the observer's cables).
+// `reference` is the observer's delta_a,k (mm) at the sample: a driver whose cable zero is not the
+// model's (any real servo, or a plant tensioned by force before control starts) calibrates at its
+// first command, offset = its own delta_a - reference, and adds the offset to every target; the
+// robot then follows the model's increments delta_a target - delta_a,k (Eq. 8).
 struct RobotCommand {
     long sample = 0;   // k
     double time = 0;   // t_k, s
     std::vector<ActuatorCommand> cables;
+    Eigen::VectorXd reference;  // observer's delta_a,k (mm), one per cable
 };
 
 // Where commands go (per run): the boundary an actuator driver implements.

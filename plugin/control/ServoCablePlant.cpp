@@ -23,12 +23,25 @@ public:
         if (static_cast<int>(command.cables.size()) != component_.getActuatorCount())
             throw std::runtime_error(component_.describe() + ": got " + std::to_string(command.cables.size()) + " commands for " +
                                      std::to_string(component_.getActuatorCount()) + " cables");
+        const Eigen::Index m = static_cast<Eigen::Index>(command.cables.size());
+        if (!offset_.size()) {
+            // The first command: the servos' zero (see ServoCablePlant.h, calibration).
+            offset_ = Eigen::VectorXd::Zero(m);
+            if (component_.calibrate.get()) {
+                if (command.reference.size() != m)
+                    throw std::runtime_error(component_.describe() + ": calibration needs the observer's delta_a of the " + std::to_string(m) +
+                                             " cables with the first command, got " + std::to_string(command.reference.size()) + " values");
+                offset_ = task_->getConstraintSpace().deltaA - command.reference;
+            }
+        }
         // Servos: displacement targets only; the solver applies them at the next sample, rate-limited.
-        for (size_t i = 0; i < command.cables.size(); ++i) {
-            if (command.cables[i].kind != ActuatorCommand::Kind::Displacement)
+        for (Eigen::Index i = 0; i < m; ++i) {
+            ActuatorCommand c = command.cables[i];
+            if (c.kind != ActuatorCommand::Kind::Displacement)
                 throw std::runtime_error(component_.describe() + ": cable " + std::to_string(i) + " got a force command at sample " +
                                          std::to_string(command.sample) + "; servo-driven cables take displacement targets (mm)");
-            task_->setCommand(static_cast<int>(i), command.cables[i]);
+            c.value += offset_[i];
+            task_->setCommand(static_cast<int>(i), c);
         }
     }
 
@@ -36,6 +49,7 @@ private:
     const ServoCablePlant& component_;
     const RunContext& context_;
     ConstraintSolverTask* task_ = nullptr;
+    Eigen::VectorXd offset_;  // plant delta_a - model delta_a at the first command (mm); empty before it
 };
 
 }  // namespace

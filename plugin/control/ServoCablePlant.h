@@ -9,6 +9,15 @@
 // plant's ConstraintSolver, which meets it within the cable's force bounds and at most
 // maxDispVariation (mm per sample: the servo's rate limit) away from the last delta_a.
 //
+// Calibration (`calibrate`, default true): the plant's cables need not have the model's zero: the
+// plant may be tensioned by force (its CableActuators' initialForce) before control starts and
+// reach another delta_a than the observer under the same tensions (other stiffness, gravity). At
+// its first command the plant records offset_i = delta_a,i(plant) - reference_i (the observer's
+// delta_a,k, RobotCommand::reference) and adds it to every target, so the servos follow the
+// model's increments from where they stand, as a real servo does from its own zero. With
+// calibrate="false" the targets are the plant's delta_a as they are (plant and model share their
+// cables' rest lengths and start together).
+//
 //   <Node name="Plant">
 //       ... mesh, FEM, mass, FixedConstraint ...
 //       <EulerImplicitSolver rayleighMass="1" rayleighStiffness="0.02" substeps="5"/>
@@ -27,6 +36,9 @@ class ConstraintSolver;
 class ServoCablePlant : public ActuatorDriver {
 public:
     Link<ConstraintSolver> solver{this, "solver", "ConstraintSolver", "The plant's ConstraintSolver, whose CableActuators are the servos (default: the one of this node)"};
+    Attr<bool> calibrate{this, "calibrate", true, "",
+                         "true: at the first command the servos take their current delta_a as the model's (offset = plant delta_a - "
+                         "the observer's), and follow the model's increments; false: targets are the plant's delta_a as they are"};
 
     void init(Scene& scene) override;
     void addToSystem(SystemBuilder& builder) override;

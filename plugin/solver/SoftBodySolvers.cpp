@@ -34,6 +34,7 @@ public:
         }
         return newton_.updFactor();
     }
+    fem::CholmodSolver& updLastFactor() override { return newton_.updFactor(); }
     void correct(Eigen::VectorXd& x, Eigen::VectorXd&, const Eigen::VectorXd& dx) const override { x += dx; }
     bool calcResidual(const Eigen::VectorXd& x, const Eigen::VectorXd& load, Eigen::VectorXd& r) const override {
         const fem::SoftBodyModel& model = newton_.getModel();

@@ -26,6 +26,9 @@ public:
     virtual void freeMotionSubstep(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& load) { freeMotion(x, v, load); }
     // The factor of the operator at the configuration freeMotion reached (refactoring if needed).
     virtual fem::CholmodSolver& updOperatorFactor(const Eigen::VectorXd& x) = 0;
+    // The factor of the last updOperatorFactor, without refactoring (quasi-static modified Newton:
+    // ConstraintSolver newtonRefactorEvery > 1). Only after an updOperatorFactor in this run.
+    virtual fem::CholmodSolver& updLastFactor() { throw std::logic_error("this soft-body stepper holds no factor"); }
     // Applies a correction dx found in constraint space.
     virtual void correct(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& dx) const = 0;
     // Factor reuse (ConstraintSolver refactorEvery > 1), for steppers whose sample is one

@@ -152,3 +152,55 @@ TEST(Constraint, Eq7And8PredictOneSample) {
         EXPECT_NEAR(errorsA[i] / errorsA[i - 1], 0.5, 0.05);
     }
 }
+
+TEST(Constraint, ModifiedNewtonReachesTheSameEquilibrium) {
+    // Corotational beam, a 60 mN pull (the tip moves by 2.3 mm) and a displacement target:
+    // full Newton (a tangent per iteration) and modified Newton (newtonRefactorEvery = 4 and 100:
+    // the factor of the first iteration held) solve the same equilibrium, to the tolerance.
+    auto scene = [](int every) {
+        std::string xml = cableBeam("large", force(60), R"(valueType="displacement" minForce="-1e9" value="1")");
+        xml.replace(xml.find(R"(<ConstraintSolver name="constraints"/>)"), 38,
+                    R"(<ConstraintSolver name="constraints" tolerance="1e-10" newtonIterations="400" newtonRefactorEvery=")" + std::to_string(every) +
+                        R"("/>)");
+        return xml;
+    };
+    const Result full = run(scene(1), 1);
+    for (int every : {4, 100}) {
+        const Result modified = run(scene(every), 1);
+        EXPECT_LT((modified.x - full.x).lpNorm<Eigen::Infinity>(), 1e-8) << every;
+        EXPECT_NEAR(modified.space.lambda[1], full.space.lambda[1], 1e-7 * std::abs(full.space.lambda[1])) << every;
+        EXPECT_NEAR(modified.space.deltaA[1], 1.0, 1e-8) << every;
+        EXPECT_GT(modified.space.newtonIterations, full.space.newtonIterations) << every;
+    }
+    EXPECT_GT((full.space.deltaE - Eigen::Vector3d(100, 5, 5)).norm(), 2.0);
+}
+
+TEST(Constraint, LargePullReachesThePathIndependentEquilibrium) {
+    // 400 mN at once on the corotational beam (the tip moves by more than 10 mm; Newton with the
+    // approximate corotational tangent overshoots and is damped): the equilibrium is the one
+    // reached through 200 mN first (quasi-static elasticity has no path dependence).
+    const std::string xml = [] {
+        std::string s = cableBeam("large", force(400), R"(valueType="displacement" minForce="-1e9" value="0")");
+        s.replace(s.find(R"(<ConstraintSolver name="constraints"/>)"), 38, R"(<ConstraintSolver name="constraints" tolerance="1e-7" newtonIterations="300"/>)");
+        return s;
+    }();
+    const Result once = run(xml, 1);
+    auto scene = Scene::loadText(xml, "cables.xml");
+    Simulation simulation(*scene);
+    RunOptions options;
+    options.samples = 0;
+    options.outputDirectory = freshDirectory("cables-path").string();
+    simulation.run(options);
+    for (const double f : {200.0, 400.0}) {
+        dynamic_cast<ConstraintSolverTask*>(simulation.findTask(*scene->findComponent("Beam/constraints")))
+            ->setCommand(0, {ActuatorCommand::Kind::Force, f});
+        options.samples = 1;
+        simulation.run(options);
+    }
+    const Eigen::VectorXd x = dynamic_cast<MechanicalObject*>(scene->findComponent("Beam/dofs"))->getState(simulation.getState()).x;
+    // Both stop when a correction is below 1e-7 mm; the linear convergence of the corotational
+    // tangent (a rate of about 0.7) leaves them within a few times that of the equilibrium.
+    EXPECT_LT((once.x - x).lpNorm<Eigen::Infinity>(), 1e-6);
+    EXPECT_EQ(once.space.lambda[0], 400);
+    EXPECT_GT((once.space.deltaE - Eigen::Vector3d(100, 5, 5)).norm(), 10.0);
+}

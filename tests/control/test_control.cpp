@@ -169,7 +169,7 @@ TEST(ObserverControl, SaturationWithoutWindUp) {
     const double mu = 0.5;
     ControlRun run(controlBeam(cables,
                                R"(<WaypointTrajectory name="goal" file=")" + (dir / "goal.csv").string() + R"("/>)"
-                               R"(<ObserverClosedLoopController name="controller" mu="0.5" goal="@goal"/>)",
+                               R"(<ObserverClosedLoopController name="controller" mu="0.5" goal="@goal" tensionDistribution="minimumNorm"/>)",
                                R"(maxForce="10")"),
                    30);
     const ControllerTask& task = run.controller();

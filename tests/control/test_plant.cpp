@@ -316,3 +316,48 @@ TEST(SimulatedRobot, BadInput) {
         expect(xml, "plant=", "ServoCablePlant 'servos' drives 3 cables, but ConstraintSolver 'constraints' (the observer) has 4 actuators");
     }
 }
+
+// ---- Servo calibration: a plant tensioned by force before control starts ----
+
+TEST(SimulatedRobot, ServosFollowTheModelsIncrementsFromTheirOwnZero) {
+    // Plant E = 200 kPa, observer 150 kPa, both held at 5 mN per cable until startTime: under the
+    // same tensions their cables shorten by different amounts. At the first command the servos
+    // take offset = plant delta_a - observer delta_a and then meet every target plus that offset
+    // (quasi-static plant: to the solver's tolerance); with calibrate="false" they meet the
+    // targets as they are.
+    std::vector<ControlCable> cables = fourCables();
+    for (ControlCable& c : cables) c.attributes = R"(initialForce="5")";
+    for (const bool calibrate : {true, false}) {
+        PlantOptions plant;
+        plant.mesh = sameMesh();
+        plant.youngModulus = 200;
+        plant.cableAttributes = kTwoSided + R"( initialForce="5")";
+        std::string xml = robotScene(R"(<OpenLoopController name="controller" mu="0.5" startTime="0.02" plant="@/Plant/servos"/>)", plant,
+                                     goalAt(0.5), 0.01, "0 0 0", cables);
+        if (!calibrate) xml.replace(xml.find(R"(<ServoCablePlant name="servos"/>)"), 32, R"(<ServoCablePlant name="servos" calibrate="false"/>)");
+        std::unique_ptr<Scene> scene = Scene::loadText(xml, "robot.xml");
+        Simulation simulation(*scene);
+        std::vector<Eigen::VectorXd> plantDelta, observerDelta;
+        RunOptions options;
+        options.samples = 6;
+        options.outputDirectory = freshDirectory("calibration").string();
+        options.progress = [&](const SampleInfo&, long) {
+            plantDelta.push_back(dynamic_cast<ConstraintSolverTask*>(simulation.findTask(*scene->findComponent("Plant/constraints")))
+                                     ->getConstraintSpace()
+                                     .deltaA);
+            observerDelta.push_back(dynamic_cast<ConstraintSolverTask*>(simulation.findTask(*scene->findComponent("Beam/constraints")))
+                                        ->getConstraintSpace()
+                                        .deltaA);
+        };
+        simulation.run(options);
+        const auto& h = dynamic_cast<ControllerTask*>(simulation.findTask(*scene->findComponent("Beam/controller")))->getHistory();
+        ASSERT_EQ(h.front().sample, 2);
+        const Eigen::VectorXd offset = plantDelta[2] - observerDelta[2];
+        EXPECT_GT(offset.cwiseAbs().minCoeff(), 1e-3) << "the stiffer plant's cables shorten less under 5 mN";
+        for (size_t j = 0; j + 1 < h.size(); ++j)
+            for (int i = 0; i < 4; ++i) {
+                const double target = h[j].plantCommands[i].value + (calibrate ? offset[i] : 0.0);
+                EXPECT_NEAR(plantDelta[static_cast<size_t>(h[j].sample) + 1][i], target, 1e-7) << "sample " << h[j].sample << " cable " << i;
+            }
+    }
+}

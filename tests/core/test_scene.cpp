@@ -61,6 +61,27 @@ TEST(Scene, DataLinksAreResolvedInDependencyOrder) {
     EXPECT_EQ(first->getMassProperties().getMass(), 2.5);
 }
 
+TEST(Scene, ValueIsOneNumberSharedByDataLinks) {
+    // Two bodies in different nodes take their mass from one Value in an ancestor node; the
+    // check of the receiving attribute (mass > 0) applies to the linked value too.
+    auto scene = Scene::loadText(sceneXml(R"(
+    <Value name="bobMass" value="0.25"/>
+    <RigidBody name="a" mass="@bobMass.value"/>
+    <RigidBody name="b" mass="@bobMass.value" position="0 0 1"/>
+    <FreeJoint name="ja" child="@a"/>
+    <FreeJoint name="jb" child="@b"/>)"),
+                                 "value.xml");
+    EXPECT_EQ(dynamic_cast<RigidBody*>(scene->findComponent("a"))->mass.get(), 0.25);
+    EXPECT_EQ(dynamic_cast<RigidBody*>(scene->findComponent("b"))->mass.get(), 0.25);
+    expectSceneError(sceneXml(R"(    <Value name="bobMass" value="-1"/>
+    <RigidBody name="a" mass="@bobMass.value"/>
+    <FreeJoint name="ja" child="@a"/>)"),
+                     3, 25, "attribute 'mass'");
+    expectSceneError(sceneXml(R"(    <Value name="bobMass"/>
+)"),
+                     2, 5, "attribute 'value'");
+}
+
 TEST(Scene, CircularDataLinksAreAnError) {
     std::string xml = sceneXml(R"(    <RigidBody name="a" mass="@b.mass"/>
     <RigidBody name="b" mass="@a.mass"/>

@@ -1,4 +1,4 @@
-// Every scene in scenes/ (recursively, *.xml) loads and runs a few samples without error, and its
+// Every scene in scenes/ (recursively, *.xml, except the parts in include/ folders) loads and runs a few samples without error, and its
 // soft bodies stay finite (SoftRobots runs all its example scenes in CI). examples/ is tested in
 // tests/examples.
 #include "../core/SceneTestUtil.h"
@@ -21,7 +21,9 @@ namespace {
 std::vector<std::filesystem::path> allScenes() {
     std::vector<std::filesystem::path> scenes;
     for (const auto& entry : std::filesystem::recursive_directory_iterator(std::string(SORO_SOURCE_DIR) + "/scenes"))
-        if (entry.is_regular_file() && entry.path().extension() == ".xml") scenes.push_back(entry.path());
+        // include/ folders hold parts of scenes (<Include>), not scenes.
+        if (entry.is_regular_file() && entry.path().extension() == ".xml" && entry.path().parent_path().filename() != "include")
+            scenes.push_back(entry.path());
     std::sort(scenes.begin(), scenes.end());
     return scenes;
 }

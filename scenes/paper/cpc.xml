@@ -1,0 +1,25 @@
+<?xml version="1.0"?>
+<!-- CPC, closed-loop positioning control (Zhang et al. 2016, Sec. IV.A, Fig. 3, Table I: mu = 0.12).
+     The observer (include/observer.xml) and the simulated robot (include/plant.xml). Protocol:
+     - t = 0 to 1.5 s: every cable held at 580 mN (the paper's 0.58 N); the plant settles under
+       gravity and those tensions (its top comes to rest near (0, 0, 107) mm); no control;
+     - from t = 1.5 s, 8 s of control (the paper's run): every T = 30 ms (period, the paper's
+       sampling, about 30 ms) Eq. 18 in force mode, dlambda = -mu W_ea^+ (y - y_d), y the
+       motion-capture measurement of the plant's top, the servos driven by Eq. 8;
+     - the goal (6, 18, 85) mm, 28.8 mm from where the plant's top rests: mostly down and toward
+       the north-east cables. The paper moves by (+7, +12, +31) mm, mostly up; our robot's top
+       moves down as tensions rise and barely up. The goal is inside the workspace of every plant
+       stiffness of the robustness runs (E 126-234 kPa) with all cables taut; farther out, e.g.
+       (10, 30, 95), two cables go slack and the goal sits on the workspace's edge.
+     Run: build/bin/soro run scenes/paper/cpc.xml --duration 9.5 -->
+<Node name="root" gravity="0 0 -9810" dt="0.01">
+    <Value name="initialTension" value="580"/>
+    <Include file="include/observer.xml"/>
+    <Include file="include/plant.xml"/>
+    <Node name="Control">
+        <EffectorGoal name="goal" position="6 18 85"/>
+        <ObserverClosedLoopController name="controller" mu="0.12" mode="force" period="0.03" startTime="1.5"
+                                      solver="@/Observer/constraints" goal="@goal" sensor="@/Plant/mocap" plant="@/Plant/servos"/>
+        <ControllerMonitor name="monitor" filename="cpc.csv"/>
+    </Node>
+</Node>

@@ -1,0 +1,24 @@
+<?xml version="1.0"?>
+<!-- CPCD, closed-loop positioning control with disturbance (Zhang et al. 2016, Sec. IV, Table I: mu = 0.06). The observer (include/observer.xml) and the
+     simulated robot (include/plant.xml) as in cpc.xml, which gives the protocol: cables held at the
+     initial tension while the plant settles (t < 1.5 s), then control every T = 30 ms.
+     Positioning: the goal (6, 18, 85) mm, 29 mm from the settled top; 8 s of control
+     (9.5 s in all).
+     D: a swinging ball hangs from the plant's top (Disturbance node).
+     Run: build/bin/soro run scenes/paper/cpcd.xml --duration 9.5 -->
+<Node name="root" gravity="0 0 -9810" dt="0.01">
+    <Value name="initialTension" value="580"/>
+    <Include file="include/observer.xml"/>
+    <Include file="include/plant.xml"/>
+    <Node name="Control">
+        <EffectorGoal name="goal" position="6 18 85"/>
+        <ObserverClosedLoopController name="controller" mu="0.06" mode="force" period="0.03" startTime="1.5"
+            solver="@/Observer/constraints" goal="@goal" sensor="@/Plant/mocap" plant="@/Plant/servos"/>
+        <ControllerMonitor name="monitor" filename="cpcd.csv"/>
+    </Node>
+    <!-- The unmodelled disturbance: a 20 g rigid ball on a 100 mm string hanging from the plant's
+         top, released 15 degrees from the vertical; the observer knows nothing about it. -->
+    <Node name="Disturbance">
+        <RigidBallDisturbance name="ball" effector="@/Plant/Effector/top" mass="0.02" length="100" initialAngle="15"/>
+    </Node>
+</Node>

@@ -1,0 +1,134 @@
+// `soro experiment paper` on the Diamond robot (scenes/paper/, docs/control.md): the positioning
+// pair against the acceptance of the control issue (closed loop at least 3x better than open loop
+// in average error, below the paper's CPC 2.46 mm, below 3 sigma = 0.3 mm over the last 2 s), the
+// same under other plant stiffnesses (E -30% and +30% of the observer's), the outputs (table1.csv
+// columns, one CSV row per control sample, figures), and determinism for a seed.
+#include "../core/SceneTestUtil.h"
+
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+using namespace soro::test;
+
+namespace {
+
+int runSoro(const std::string& arguments, std::string* output = nullptr) {
+    const std::string command = std::string(SORO_BINARY_DIR) + "/bin/soro " + arguments + " 2>&1";
+    FILE* pipe = popen(command.c_str(), "r");
+    std::string text;
+    char buffer[4096];
+    while (size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) text.append(buffer, n);
+    const int status = pclose(pipe);
+    if (output) *output = text;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// table1.csv: experiment -> column -> value.
+std::map<std::string, std::map<std::string, double>> readTable(const std::filesystem::path& file, std::string* header = nullptr) {
+    std::ifstream in(file);
+    std::string line;
+    std::getline(in, line);
+    if (header) *header = line;
+    std::vector<std::string> columns;
+    std::stringstream h(line);
+    for (std::string c; std::getline(h, c, ',');) columns.push_back(c);
+    std::map<std::string, std::map<std::string, double>> table;
+    while (std::getline(in, line)) {
+        std::stringstream row(line);
+        std::string name, cell;
+        std::getline(row, name, ',');
+        for (size_t i = 1; i < columns.size() && std::getline(row, cell, ','); ++i) table[name][columns[i]] = std::stod(cell);
+    }
+    return table;
+}
+
+// Mean of a CSV column over the rows with control_time > from (s), and the row count.
+std::pair<double, long> meanAfter(const std::filesystem::path& file, const std::string& column, double from) {
+    std::ifstream in(file);
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::string> columns;
+    std::stringstream h(line);
+    for (std::string c; std::getline(h, c, ',');) columns.push_back(c);
+    const size_t at = std::find(columns.begin(), columns.end(), column) - columns.begin();
+    const size_t timeAt = std::find(columns.begin(), columns.end(), "control_time") - columns.begin();
+    double sum = 0;
+    long n = 0, rows = 0;
+    while (std::getline(in, line)) {
+        std::vector<std::string> cells;
+        std::stringstream row(line);
+        for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
+        ++rows;
+        if (std::stod(cells.at(timeAt)) > from) {
+            sum += std::stod(cells.at(at));
+            ++n;
+        }
+    }
+    return {n ? sum / static_cast<double>(n) : NAN, rows};
+}
+
+void expectPairAccepted(const std::filesystem::path& dir, double closedBound) {
+    const auto table = readTable(dir / "table1.csv");
+    ASSERT_TRUE(table.count("cpc") && table.count("opc")) << dir;
+    const double closed = table.at("cpc").at("average_error_mm"), open = table.at("opc").at("average_error_mm");
+    std::printf("%s: CPC %.3f mm, OPC %.3f mm (x%.1f)\n", dir.filename().c_str(), closed, open, open / closed);
+    EXPECT_GE(open / closed, 3.0) << dir;
+    EXPECT_LT(closed, closedBound) << dir;
+    EXPECT_EQ(table.at("cpc").at("mu"), 0.12);
+    EXPECT_EQ(table.at("opc").at("mu"), 0.5);
+    // The last 2 s of the closed loop within 3 sigma of the sensor noise.
+    EXPECT_LT(meanAfter(dir / "cpc.csv", "error_norm", 6.0).first, 0.3) << dir;
+}
+
+}  // namespace
+
+TEST(PaperExperiment, PositioningPairMeetsTheAcceptance) {
+    const auto dir = freshDirectory("paper-positioning");
+    std::string output;
+    ASSERT_EQ(runSoro("experiment paper --only cpc,opc --jobs 2 --output " + dir.string(), &output), 0) << output;
+    std::string header;
+    readTable(dir / "table1.csv", &header);
+    EXPECT_EQ(header, "experiment,mu,average_error_mm,final_error_mm,max_error_mm,saturated_samples");
+    expectPairAccepted(dir, 2.46);
+    // 8 s of control at T = 30 ms: 267 control samples (t = 1.5 ... 9.48 s).
+    EXPECT_EQ(meanAfter(dir / "cpc.csv", "error_norm", -1).second, 267);
+    EXPECT_TRUE(std::filesystem::exists(dir / "table1.md"));
+    if (std::filesystem::exists("/usr/bin/python3") && std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") == 0)
+        EXPECT_TRUE(std::filesystem::exists(dir / "fig3_positioning.png")) << output;
+}
+
+TEST(PaperExperiment, ClosedLoopStaysBetterForPlantStiffnessErrors) {
+    // Plant E = 126 and 234 kPa: -30% and +30% of the observer's 180 kPa.
+    for (const double E : {126.0, 234.0}) {
+        const auto dir = freshDirectory("paper-E" + std::to_string(static_cast<int>(E)));
+        std::string output;
+        ASSERT_EQ(runSoro("experiment paper --only cpc,opc --jobs 2 --no-figures --output " + dir.string() + " --set Plant/fem.youngModulus=" +
+                              std::to_string(E),
+                          &output),
+                  0)
+            << output;
+        expectPairAccepted(dir, 2.46);
+    }
+}
+
+TEST(PaperExperiment, SameSeedSameRun) {
+    // The first 0.6 s of control, twice: identical CSVs (noise from the sensor's seed).
+    const auto a = freshDirectory("paper-seed-a"), b = freshDirectory("paper-seed-b");
+    const std::string scene = std::string(SORO_SOURCE_DIR) + "/scenes/paper/cpc.xml --duration 2.1 --quiet --output ";
+    ASSERT_EQ(runSoro("run " + scene + a.string()), 0);
+    ASSERT_EQ(runSoro("run " + scene + b.string()), 0);
+    const std::string first = readFile(a / "cpc.csv");
+    EXPECT_GT(std::count(first.begin(), first.end(), '\n'), 20);
+    EXPECT_EQ(first, readFile(b / "cpc.csv"));
+}
+
+TEST(PaperExperiment, UnknownExperimentIsAUsageError) {
+    std::string output;
+    EXPECT_EQ(runSoro("experiment paper --only cpc,xyz --output " + freshDirectory("paper-bad").string(), &output), 2);
+    EXPECT_NE(output.find("unknown experiment 'xyz'"), std::string::npos) << output;
+}
