@@ -13,7 +13,10 @@
 // Quasi-static bodies repeat 1-5 as Newton iterations on the coupled problem
 // f_ext + f(x) + H(x)^T lambda = 0 with the actuator conditions until the correction is below
 // `tolerance`, so each sample ends at the exact nonlinear equilibrium; their W includes the
-// cables' geometric stiffness (lambda d2L/dx2, by Woodbury). Dynamic bodies take one linearized
+// cables' geometric stiffness (lambda d2L/dx2, by Woodbury). The corotational tangent leaves out
+// the derivative of the rotations, so Newton converges linearly at large rotations and can
+// overshoot: a correction larger than the previous one is halved; newtonRefactorEvery = k > 1
+// refactors the tangent every k iterations only (modified Newton). Dynamic bodies take one linearized
 // implicit step (as SOFA does) and their W excludes it, as SoftRobots' does; sub-stepped ones
 // (EulerImplicitSolver substeps > 1) repeat 1-5 on every substep with the sample's commands. lambda is kept in the
 // Simbody State (so a copied State restores it). Results: ConstraintSpace.

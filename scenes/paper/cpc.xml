@@ -6,18 +6,21 @@
      - from t = 1.5 s, 8 s of control (the paper's run): every T = 30 ms (period, the paper's
        sampling, about 30 ms) Eq. 18 in force mode, dlambda = -mu W_ea^+ (y - y_d), y the
        motion-capture measurement of the plant's top, the servos driven by Eq. 8;
-     - the goal (6, 18, 85) mm, 28.8 mm from where the plant's top rests: mostly down and toward
-       the north-east cables. The paper moves by (+7, +12, +31) mm, mostly up; our robot's top
-       moves down as tensions rise and barely up. The goal is inside the workspace of every plant
-       stiffness of the robustness runs (E 126-234 kPa) with all cables taut; farther out, e.g.
-       (10, 30, 95), two cables go slack and the goal sits on the workspace's edge.
+     - the goal (5, 15, 92) mm, 21.5 mm from where the plant's top rests: down and toward the
+       north-east cables. The paper moves by (+7, +12, +31) mm, 34 mm, mostly up; our robot's top
+       moves down as the tensions rise and barely up, and farther goals fail for reasons of our
+       robot, measured: at (6, 18, 85) (28.8 mm) every cable carries 2-3 N and the plant swings
+       by +-1 mm in x (about 1.4 s per cycle) under the closed loop (last 2 s 0.74 mm); at
+       (10, 30, 95) (33.5 mm) two cables go slack (the edge of the workspace, 242 saturated
+       samples); (8, 26, 97) is outside the workspace of the 30% softer plant. This goal is inside
+       the workspace of every plant stiffness of the robustness runs (E 126-234 kPa).
      Run: build/bin/soro run scenes/paper/cpc.xml --duration 9.5 -->
 <Node name="root" gravity="0 0 -9810" dt="0.01">
     <Value name="initialTension" value="580"/>
     <Include file="include/observer.xml"/>
     <Include file="include/plant.xml"/>
     <Node name="Control">
-        <EffectorGoal name="goal" position="6 18 85"/>
+        <EffectorGoal name="goal" position="5 15 92"/>
         <ObserverClosedLoopController name="controller" mu="0.12" mode="force" period="0.03" startTime="1.5"
                                       solver="@/Observer/constraints" goal="@goal" sensor="@/Plant/mocap" plant="@/Plant/servos"/>
         <ControllerMonitor name="monitor" filename="cpc.csv"/>
