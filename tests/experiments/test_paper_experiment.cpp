@@ -3,7 +3,7 @@
 // in average error, below the paper's CPC 2.46 mm, below 3 sigma = 0.3 mm over the last 2 s), the
 // closed loop stable and 3x better under other plant stiffnesses (E -30% and +30% of the
 // observer's), the outputs (table1.csv columns, one CSV row per control sample, figures), and
-// determinism for a seed.
+// determinism for a seed; the disturbance and tracking pairs against the same acceptance.
 #include "../core/SceneTestUtil.h"
 
 #include <sys/wait.h>
@@ -13,6 +13,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <tuple>
 
 using namespace soro::test;
 
@@ -107,6 +108,26 @@ TEST(PaperExperiment, PositioningPairMeetsTheAcceptance) {
     EXPECT_TRUE(std::filesystem::exists(dir / "table1.md"));
     if (std::filesystem::exists("/usr/bin/python3") && std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") == 0)
         EXPECT_TRUE(std::filesystem::exists(dir / "fig3_positioning.png")) << output;
+}
+
+TEST(PaperExperiment, DisturbanceAndTrackingPairsMeetTheAcceptance) {
+    // CPCD/OPCD (the ball) and CTC/OTC (the circle): closed loop at least 3x better than open loop
+    // in average error, and below the paper's averages (CPCD 3.23 mm, CTC 1.94 mm).
+    const auto dir = freshDirectory("paper-others");
+    std::string output;
+    ASSERT_EQ(runSoro("experiment paper --only cpcd,opcd,ctc,otc --jobs 2 --no-figures --output " + dir.string(), &output), 0) << output;
+    const auto table = readTable(dir / "table1.csv");
+    for (const auto& [closed, open, paper] : {std::tuple<const char*, const char*, double>{"cpcd", "opcd", 3.23}, {"ctc", "otc", 1.94}}) {
+        ASSERT_TRUE(table.count(closed) && table.count(open)) << output;
+        const double c = table.at(closed).at("average_error_mm"), o = table.at(open).at("average_error_mm");
+        std::printf("%s %.3f mm, %s %.3f mm (x%.1f)\n", closed, c, open, o, o / c);
+        EXPECT_GE(o / c, 3.0) << closed;
+        EXPECT_LT(c, paper) << closed;
+    }
+    EXPECT_EQ(table.at("cpcd").at("mu"), 0.06);
+    EXPECT_EQ(table.at("ctc").at("mu"), 0.12);
+    // One period of tracking at T = 30 ms.
+    EXPECT_EQ(meanAfter(dir / "ctc.csv", "error_norm", -1).second, 1048);
 }
 
 TEST(PaperExperiment, ClosedLoopStaysBetterForPlantStiffnessErrors) {
