@@ -95,6 +95,12 @@ void ConstraintSolver::addToSystem(SystemBuilder& builder) {
 
 const ConstraintState& ConstraintSolver::getState(const SimTK::State& state) const { return variable_->get(state); }
 
+int ConstraintSolver::getEffectorRowCount() const {
+    int rows = 0;
+    for (const PositionEffector* e : effectors_) rows += e->getRowCount();
+    return rows;
+}
+
 ConstraintState& ConstraintSolver::updState(SimTK::State& state) const { return variable_->upd(state); }
 
 namespace {
@@ -120,7 +126,7 @@ public:
         for (const CableBase* a : component.getActuators()) commands_.push_back(a->getInitialCommand());
         space_.actuators = component.getActuators();
         space_.effectors = component.getEffectors();
-        for (const PositionEffector* e : component.getEffectors()) effectorRows_ += e->getRowCount();
+        effectorRows_ = component.getEffectorRowCount();
         if (component.checkCompliance.get()) checkStepper_ = component.getSolver().makeStepper(dt);
     }
     Phase getPhase() const override { return Phase::Solve; }
@@ -471,7 +477,7 @@ private:
             space_.newtonIterations = iteration;
             history.push_back(dx.lpNorm<Eigen::Infinity>());
             if (!std::isfinite(history.back())) break;
-            // Diverging (corrections 100x the first): stop early, the caller may split the commands.
+            // Diverging (corrections 100x the first): stop early and report it.
             if (history.size() > 1 && history.back() > 100 * history.front()) break;
             if (history.back() <= component_.tolerance.get()) return;
         }

@@ -81,6 +81,8 @@ public:
 
     const std::vector<const CableBase*>& getActuators() const { return actuators_; }
     const std::vector<const PositionEffector*>& getEffectors() const { return effectors_; }
+    // Rows of delta_e: the effectors' rows (3 per point, or their used directions) in order.
+    int getEffectorRowCount() const;
     const SoftBodySolver& getSolver() const { return *solver_; }
     const ConstraintState& getState(const SimTK::State& state) const;
     ConstraintState& updState(SimTK::State& state) const;

@@ -58,11 +58,7 @@ void Controller::addToSystem(SystemBuilder&) {
     }
     // The sensor measures the observer's effector rows; the plant has the observer's cables.
     if (const EffectorSensor* s = sensor.get()) {
-        const Eigen::Index rows = [&] {
-            int n = 0;
-            for (const PositionEffector* e : solver_->getEffectors()) n += e->getRowCount();
-            return n;
-        }();
+        const int rows = solver_->getEffectorRowCount();
         if (s->getRowCount() != rows)
             fail(sensor, s->describe() + " measures " + std::to_string(s->getRowCount()) + " effector rows, but " + solver_->describe() +
                              " (the observer) has " + std::to_string(rows));

@@ -2,7 +2,6 @@
 
 #include "constraint/ConstraintSolver.h"
 #include "constraint/JacobianAnalysis.h"
-#include "constraint/PositionEffector.h"
 
 #include <cstdio>
 #include <random>
@@ -49,11 +48,7 @@ void MotionCaptureSensor::addToSystem(SystemBuilder&) {
     if (solver_->getEffectors().empty()) fail(solver, solver_->describe() + " has no PositionEffector to measure");
 }
 
-int MotionCaptureSensor::getRowCount() const {
-    int rows = 0;
-    for (const PositionEffector* e : solver_->getEffectors()) rows += e->getRowCount();
-    return rows;
-}
+int MotionCaptureSensor::getRowCount() const { return solver_->getEffectorRowCount(); }
 
 std::unique_ptr<MeasurementSource> MotionCaptureSensor::makeMeasurementSource(const RunContext& context) const {
     return std::make_unique<MotionCapture>(*this, context);
