@@ -21,18 +21,16 @@ namespace soro::app {
 
 namespace {
 
-// The six experiments of Table I: scene, control duration after the settling, the paper's
-// average error (mm).
+// The six experiments of Table I: scene, time of control (after the scene's controller
+// startTime, while the robot settles), the paper's average error (mm).
 struct Experiment {
     const char* name;
-    double duration;     // s of simulated time (settling 1.5 s + control)
-    double paperAverage; // mm, Table I
+    double controlDuration;  // s: the paper's 8 s of positioning, one period 2 pi 5 s of tracking
+    double paperAverage;     // mm, Table I
 };
-constexpr double kSettle = 1.5;                   // s, startTime of the scenes
 constexpr double kTrackingPeriod = 31.41592653589793;  // 2 pi 5 s
 const Experiment kExperiments[] = {
-    {"cpc", kSettle + 8, 2.46},  {"opc", kSettle + 8, 12.20}, {"cpcd", kSettle + 8, 3.23},
-    {"opcd", kSettle + 8, 15.84}, {"ctc", kSettle + kTrackingPeriod, 1.94}, {"otc", kSettle + kTrackingPeriod, 13.13},
+    {"cpc", 8, 2.46},  {"opc", 8, 12.20}, {"cpcd", 8, 3.23}, {"opcd", 8, 15.84}, {"ctc", kTrackingPeriod, 1.94}, {"otc", kTrackingPeriod, 13.13},
 };
 
 // One control sample as recorded.
@@ -71,7 +69,7 @@ Outcome runOne(const Experiment& experiment, const ExperimentOptions& options) {
         Simulation simulation(*scene);
         std::vector<Row> rows;
         RunOptions run;
-        run.duration = experiment.duration;
+        run.duration = controller->startTime.get() + experiment.controlDuration;
         run.outputDirectory = (std::filesystem::path(options.outputDirectory) / out.name).string();
         run.progress = [&](const SampleInfo& s, long) {
             if (!controller->isControlSample(s.index)) return;
