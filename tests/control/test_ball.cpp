@@ -161,12 +161,7 @@ TEST(RigidBall, StateIsRestoredByReset) {
 
 TEST(RigidBall, BadInput) {
     auto expect = [](const std::string& ball, const std::string& token, const std::string& fragment) {
-        const std::string xml = plantScene(ball);
-        const size_t at = xml.find(token);
-        ASSERT_NE(at, std::string::npos) << token;
-        const int line = 1 + static_cast<int>(std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
-        const int column = static_cast<int>(at - xml.rfind('\n', at));
-        expectSceneError(xml, line, column, fragment);
+        expectSceneErrorAt(plantScene(ball), token, fragment);
     };
     expect(R"(<RigidBallDisturbance name="ball" effector="@Tip/tip" mass="0" length="50"/>)", "mass=",
            "RigidBallDisturbance 'ball': attribute 'mass'");

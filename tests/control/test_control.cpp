@@ -215,12 +215,7 @@ TEST(ObserverControl, PseudoInverseIsMinimumNorm) {
 
 TEST(ObserverControl, BadAttributes) {
     auto expect = [](const std::string& ctl, const std::string& token, const std::string& fragment) {
-        const std::string xml = controlBeam(fourCables(), ctl, kTwoSided);
-        const size_t at = xml.find(token);
-        ASSERT_NE(at, std::string::npos);
-        const int line = 1 + static_cast<int>(std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
-        const int column = static_cast<int>(at - xml.rfind('\n', at));
-        expectSceneError(xml, line, column, fragment);
+        expectSceneErrorAt(controlBeam(fourCables(), ctl, kTwoSided), token, fragment);
     };
     expect(R"(<ObserverClosedLoopController name="controller" mu="0"/>)", "mu=", "attribute 'mu'");
     expect(R"(<ObserverClosedLoopController name="controller" mu="-0.5"/>)", "mu=", "attribute 'mu'");

@@ -40,6 +40,17 @@ std::string dynamics(double rayleighMass, double rayleighStiffness, int substeps
            R"(" substeps=")" + std::to_string(substeps) + R"("/>)";
 }
 
+// The observer's body (mesh and constants), dynamic: backward Euler with Rayleigh damping 0.05 s
+// on K, 4 substeps per sample, 1 g.
+PlantOptions dynamicSameBody() {
+    PlantOptions same;
+    same.mesh = sameMesh();
+    same.solver = dynamics(0, 0.05, 4);
+    same.totalMass = 0.001;
+    same.constraintSolver = R"(<ConstraintSolver name="constraints"/>)";
+    return same;
+}
+
 std::string plantNode(const std::vector<ControlCable>& cables, const PlantOptions& o) {
     std::string xml = R"(    <Node name="Plant">
         )" + o.mesh + R"(
@@ -166,11 +177,7 @@ TEST(SimulatedRobot, DynamicPlantEqualToObserverConverges) {
     // The same body, but dynamic (backward Euler, Rayleigh damping 0.05 s on K, 4 substeps per
     // 30 ms sample, 1 g): the loop still converges to the goal. (Measured: 1 mm -> 1e-13 mm in 60
     // samples, about 0.5 per sample as on the ideal plant.)
-    PlantOptions same;
-    same.mesh = sameMesh();
-    same.solver = dynamics(0, 0.05, 4);
-    same.totalMass = 0.001;
-    same.constraintSolver = R"(<ConstraintSolver name="constraints"/>)";
+    const PlantOptions same = dynamicSameBody();
     const double d = 1.0;
     RobotRun robot(robotScene(controllerXml("ObserverClosedLoopController", 0.5, "force", true), same, goalAt(d), 0.03), 60);
     const std::vector<double> e = robot.trueErrors(goalVector(d));
@@ -184,11 +191,7 @@ TEST(SimulatedRobot, SubsteppedServosFollowTheirTargets) {
     // Open loop on a dynamic plant = observer with 4 substeps per sample: the servos' targets are
     // met and the plant settles where the observer is. (With the tensions held over the substeps
     // and the correction in the last one only, this beam diverged within 10 samples.)
-    PlantOptions same;
-    same.mesh = sameMesh();
-    same.solver = dynamics(0, 0.05, 4);
-    same.totalMass = 0.001;
-    same.constraintSolver = R"(<ConstraintSolver name="constraints"/>)";
+    const PlantOptions same = dynamicSameBody();
     RobotRun robot(robotScene(controllerXml("OpenLoopController", 0.5, "force", true), same, goalAt(1.0), 0.03), 30);
     const auto* plant = dynamic_cast<ConstraintSolverTask*>(robot.simulation->findTask(*robot.scene->findComponent("Plant/constraints")));
     const auto* observer = dynamic_cast<ConstraintSolverTask*>(robot.simulation->findTask(*robot.scene->findComponent("Beam/constraints")));
@@ -288,11 +291,7 @@ TEST(SimulatedRobot, BadInput) {
     o.mesh = sameMesh();
     const std::string good = controllerXml("ObserverClosedLoopController", 0.5, "force", true);
     auto expect = [](const std::string& xml, const std::string& token, const std::string& fragment) {
-        const size_t at = xml.find(token);
-        ASSERT_NE(at, std::string::npos) << token;
-        const int line = 1 + static_cast<int>(std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
-        const int column = static_cast<int>(at - xml.rfind('\n', at));
-        expectSceneError(xml, line, column, fragment);
+        expectSceneErrorAt(xml, token, fragment);
     };
     // sigma < 0.
     {

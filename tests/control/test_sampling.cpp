@@ -21,13 +21,6 @@ std::string withDt(std::string xml, double dt) {
 
 std::string goalText(const Eigen::VectorXd& g) { return formatValue(g[0]) + " " + formatValue(g[1]) + " " + formatValue(g[2]); }
 
-// The error location of `token` in `xml` (line, column of its first character).
-std::pair<int, int> locate(const std::string& xml, const std::string& token) {
-    const size_t at = xml.find(token);
-    const int line = 1 + static_cast<int>(std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
-    return {line, static_cast<int>(at - xml.rfind('\n', at))};
-}
-
 }  // namespace
 
 TEST(ControlSampling, PeriodOfThreeSamplesEqualsARunAtThatDt) {
@@ -72,17 +65,14 @@ TEST(ControlSampling, StartTimeHoldsTheInitialTensions) {
 
 TEST(ControlSampling, BadPeriods) {
     auto expect = [](const std::string& controller, const std::string& fragment) {
-        const std::string xml = controlBeam(fourCables(), controller, kTwoSided);
-        const auto [line, column] = locate(xml, "period=");
-        expectSceneError(xml, line, column, fragment);
+        expectSceneErrorAt(controlBeam(fourCables(), controller, kTwoSided), "period=", fragment);
     };
     expect(R"(<ObserverClosedLoopController name="controller" period="0.025"/>)",
            "attribute 'period': the sampling period must be an integer multiple of the scene's dt (0.01 s), got 0.025 s");
     expect(R"(<ObserverClosedLoopController name="controller" period="-1"/>)", "attribute 'period'");
     std::string dynamic = controlBeam(fourCables(), R"(<ObserverClosedLoopController name="controller" period="0.02"/>)", kTwoSided);
     dynamic.replace(dynamic.find("<StaticSolver/>"), 15, R"(<EulerImplicitSolver rayleighMass="1"/>)");
-    const auto [line, column] = locate(dynamic, "period=");
-    expectSceneError(dynamic, line, column, "a period longer than the scene's dt needs a quasi-static observer (StaticSolver)");
+    expectSceneErrorAt(dynamic, "period=", "a period longer than the scene's dt needs a quasi-static observer (StaticSolver)");
 }
 
 // ---- Bounded tension distribution (ObserverController.h) ----

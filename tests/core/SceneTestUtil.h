@@ -6,9 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 
 #include <filesystem>
@@ -41,6 +44,39 @@ inline void expectSceneError(const std::string& xml, int line, int column, const
         EXPECT_EQ(d.location.column, column) << e.what();
         EXPECT_NE(d.message.find(fragment), std::string::npos) << "message: " << d.message << "\nexpected: " << fragment;
     }
+}
+
+// 1-based line and column of the first occurrence of `token` in `text`.
+inline std::pair<int, int> lineColumn(const std::string& text, const std::string& token) {
+    size_t at = text.find(token);
+    EXPECT_NE(at, std::string::npos) << token;
+    if (at == std::string::npos) return {0, 0};
+    size_t lineStart = text.rfind('\n', at);
+    lineStart = lineStart == std::string::npos ? 0 : lineStart + 1;
+    int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+    return {line, static_cast<int>(at - lineStart) + 1};
+}
+
+// Loads `xml` and expects the first diagnostic at the first occurrence of `token` (usually an
+// attribute, e.g. "mass="), containing `fragment`.
+inline void expectSceneErrorAt(const std::string& xml, const std::string& token, const std::string& fragment) {
+    const auto [line, column] = lineColumn(xml, token);
+    expectSceneError(xml, line, column, fragment);
+}
+
+// The soro command of this build with `arguments`: its exit code and its stdout and stderr.
+struct CommandResult {
+    int exitCode;
+    std::string output;
+};
+inline CommandResult runSoro(const std::string& arguments) {
+    const std::string command = std::string(SORO_BINARY_DIR) + "/bin/soro " + arguments + " 2>&1";
+    FILE* pipe = popen(command.c_str(), "r");
+    std::string output;
+    char buffer[4096];
+    while (size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
+    const int status = pclose(pipe);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
 }
 
 // A fresh, empty directory under the build tree, of this test process: ctest -j runs every test

@@ -1,30 +1,7 @@
 // The soro command end to end: exit codes, diagnostics on stderr, outputs, --set, components.
 #include "SceneTestUtil.h"
 
-#include <sys/wait.h>
-
-#include <cstdio>
-
 using namespace soro::test;
-
-namespace {
-
-struct CommandResult {
-    int exitCode;
-    std::string output;  // stdout and stderr
-};
-
-CommandResult runSoro(const std::string& arguments) {
-    std::string command = std::string(SORO_BINARY_DIR) + "/bin/soro " + arguments + " 2>&1";
-    FILE* pipe = popen(command.c_str(), "r");
-    std::string output;
-    char buffer[4096];
-    while (size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) output.append(buffer, n);
-    int status = pclose(pipe);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
-
-}  // namespace
 
 TEST(Cli, RunWritesOutputsAndASummary) {
     auto dir = freshDirectory("cli-run");

@@ -6,8 +6,6 @@
 // determinism for a seed; the disturbance and tracking pairs against the same acceptance.
 #include "../core/SceneTestUtil.h"
 
-#include <sys/wait.h>
-
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -18,17 +16,6 @@
 using namespace soro::test;
 
 namespace {
-
-int runSoro(const std::string& arguments, std::string* output = nullptr) {
-    const std::string command = std::string(SORO_BINARY_DIR) + "/bin/soro " + arguments + " 2>&1";
-    FILE* pipe = popen(command.c_str(), "r");
-    std::string text;
-    char buffer[4096];
-    while (size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) text.append(buffer, n);
-    const int status = pclose(pipe);
-    if (output) *output = text;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
 // table1.csv: experiment -> column -> value.
 std::map<std::string, std::map<std::string, double>> readTable(const std::filesystem::path& file, std::string* header = nullptr) {
@@ -97,8 +84,8 @@ void expectPairAccepted(const std::filesystem::path& dir, bool nominal) {
 
 TEST(PaperExperiment, PositioningPairMeetsTheAcceptance) {
     const auto dir = freshDirectory("paper-positioning");
-    std::string output;
-    ASSERT_EQ(runSoro("experiment paper --only cpc,opc --jobs 2 --output " + dir.string(), &output), 0) << output;
+    const CommandResult r = runSoro("experiment paper --only cpc,opc --jobs 2 --output " + dir.string());
+    ASSERT_EQ(r.exitCode, 0) << r.output;
     std::string header;
     readTable(dir / "table1.csv", &header);
     EXPECT_EQ(header, "experiment,mu,average_error_mm,final_error_mm,max_error_mm,saturated_samples");
@@ -107,18 +94,18 @@ TEST(PaperExperiment, PositioningPairMeetsTheAcceptance) {
     EXPECT_EQ(meanAfter(dir / "cpc.csv", "error_norm", -1).second, 267);
     EXPECT_TRUE(std::filesystem::exists(dir / "table1.md"));
     if (std::filesystem::exists("/usr/bin/python3") && std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") == 0)
-        EXPECT_TRUE(std::filesystem::exists(dir / "fig3_positioning.png")) << output;
+        EXPECT_TRUE(std::filesystem::exists(dir / "fig3_positioning.png")) << r.output;
 }
 
 TEST(PaperExperiment, DisturbanceAndTrackingPairsMeetTheAcceptance) {
     // CPCD/OPCD (the ball) and CTC/OTC (the circle): closed loop at least 3x better than open loop
     // in average error, and below the paper's averages (CPCD 3.23 mm, CTC 1.94 mm).
     const auto dir = freshDirectory("paper-others");
-    std::string output;
-    ASSERT_EQ(runSoro("experiment paper --only cpcd,opcd,ctc,otc --jobs 2 --no-figures --output " + dir.string(), &output), 0) << output;
+    const CommandResult r = runSoro("experiment paper --only cpcd,opcd,ctc,otc --jobs 2 --no-figures --output " + dir.string());
+    ASSERT_EQ(r.exitCode, 0) << r.output;
     const auto table = readTable(dir / "table1.csv");
     for (const auto& [closed, open, paper] : {std::tuple<const char*, const char*, double>{"cpcd", "opcd", 3.23}, {"ctc", "otc", 1.94}}) {
-        ASSERT_TRUE(table.count(closed) && table.count(open)) << output;
+        ASSERT_TRUE(table.count(closed) && table.count(open)) << r.output;
         const double c = table.at(closed).at("average_error_mm"), o = table.at(open).at("average_error_mm");
         std::printf("%s %.3f mm, %s %.3f mm (x%.1f)\n", closed, c, open, o, o / c);
         EXPECT_GE(o / c, 3.0) << closed;
@@ -134,12 +121,9 @@ TEST(PaperExperiment, ClosedLoopStaysBetterForPlantStiffnessErrors) {
     // Plant E = 126 and 234 kPa: -30% and +30% of the observer's 180 kPa.
     for (const double E : {126.0, 234.0}) {
         const auto dir = freshDirectory("paper-E" + std::to_string(static_cast<int>(E)));
-        std::string output;
-        ASSERT_EQ(runSoro("experiment paper --only cpc,opc --jobs 2 --no-figures --output " + dir.string() + " --set Plant/fem.youngModulus=" +
-                              std::to_string(E),
-                          &output),
-                  0)
-            << output;
+        const CommandResult r = runSoro("experiment paper --only cpc,opc --jobs 2 --no-figures --output " + dir.string() +
+                                        " --set Plant/fem.youngModulus=" + std::to_string(E));
+        ASSERT_EQ(r.exitCode, 0) << r.output;
         expectPairAccepted(dir, false);
     }
 }
@@ -148,15 +132,15 @@ TEST(PaperExperiment, SameSeedSameRun) {
     // The first 0.6 s of control, twice: identical CSVs (noise from the sensor's seed).
     const auto a = freshDirectory("paper-seed-a"), b = freshDirectory("paper-seed-b");
     const std::string scene = std::string(SORO_SOURCE_DIR) + "/scenes/paper/cpc.xml --duration 2.1 --quiet --output ";
-    ASSERT_EQ(runSoro("run " + scene + a.string()), 0);
-    ASSERT_EQ(runSoro("run " + scene + b.string()), 0);
+    ASSERT_EQ(runSoro("run " + scene + a.string()).exitCode, 0);
+    ASSERT_EQ(runSoro("run " + scene + b.string()).exitCode, 0);
     const std::string first = readFile(a / "cpc.csv");
     EXPECT_GT(std::count(first.begin(), first.end(), '\n'), 20);
     EXPECT_EQ(first, readFile(b / "cpc.csv"));
 }
 
 TEST(PaperExperiment, UnknownExperimentIsAUsageError) {
-    std::string output;
-    EXPECT_EQ(runSoro("experiment paper --only cpc,xyz --output " + freshDirectory("paper-bad").string(), &output), 2);
-    EXPECT_NE(output.find("unknown experiment 'xyz'"), std::string::npos) << output;
+    const CommandResult r = runSoro("experiment paper --only cpc,xyz --output " + freshDirectory("paper-bad").string());
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.output.find("unknown experiment 'xyz'"), std::string::npos) << r.output;
 }

@@ -64,14 +64,4 @@ inline std::vector<Eigen::VectorXd> recordPositions(const std::string& xml, long
     return x;
 }
 
-// 1-based line and column of the first occurrence of `token` in `text`.
-inline std::pair<int, int> lineColumn(const std::string& text, const std::string& token) {
-    size_t at = text.find(token);
-    EXPECT_NE(at, std::string::npos) << token;
-    size_t lineStart = text.rfind('\n', at);
-    lineStart = lineStart == std::string::npos ? 0 : lineStart + 1;
-    int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
-    return {line, static_cast<int>(at - lineStart) + 1};
-}
-
 }  // namespace soro::test
