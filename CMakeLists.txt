@@ -38,6 +38,7 @@ find_package(CLI11 REQUIRED CONFIG)
 find_package(nlohmann_json REQUIRED CONFIG)
 find_package(assimp REQUIRED CONFIG)
 find_package(ZLIB REQUIRED)
+find_package(Qhull REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 
 # SuiteSparse 5 on Debian 12 ships no CMake config: locate CHOLMOD directly.

@@ -11,6 +11,7 @@ packages=(
   libsimbody-dev libeigen3-dev libsuitesparse-dev libopenblas-dev
   libassimp-dev libpugixml-dev zlib1g-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib
+  libqhull-dev openmpi-bin libopenmpi-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -3,6 +3,7 @@
 #   multibody/  Simbody host: rigid bodies, joints, forces, prescribed motion
 #   solver/     the sample loop (Simulation) that advances the Simbody system and the soft bodies
 #   control/    controllers (observer-based closed and open loop) and their goals
+#   sweep/      design-variant sweeps: sweep files, design metrics, durable results
 #   io/         outputs (WriteState, exporters)
 #   mesh/       mesh readers (Gmsh, VTK legacy, VTK XML, surface meshes via assimp)  [numerics]
 #   fem/        tetrahedral force fields and the CHOLMOD sparse solver                 [numerics]
@@ -37,7 +38,7 @@ target_compile_options(soro PRIVATE -Wall -Wextra)
 
 configure_file(core/Version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/core/Version.h @ONLY)
 
-foreach(layer core multibody softbody solver constraint control io mesh fem)
+foreach(layer core multibody softbody solver constraint control sweep io mesh fem)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

@@ -3,9 +3,12 @@
 //   soro check SCENE
 //   soro components [NAME] [--format text|markdown]
 //   soro bench constraint SCENE [--samples N] [--solver PATH] [--set PATH=VALUE ...]   (per-phase cost of a sample)
+//   soro sweep SWEEP [--jobs N] [--output DIR] [--resume] [--no-figures] [--quiet]   (design-variant sweeps; also under mpirun)
 //   soro experiment paper [--output DIR] [--only cpc,opc,...] [--jobs N] [--set PATH=VALUE ...]   (Table I, Figures 3-5)
 // Exit codes: 0 success, 2 scene or usage error, 1 runtime failure.
 #include "PaperExperiment.h"
+#include "ProgressBar.h"
+#include "SweepCommand.h"
 #include "constraint/ConstraintSolver.h"
 #include "core/ComponentDocs.h"
 #include "core/Scene.h"
@@ -61,28 +64,6 @@ void printNotes(const soro::Scene& scene, bool quiet) {
     for (const auto& d : scene.getNotes()) std::cerr << d.str() << "\n";
 }
 
-// "[#####.....]  45%  450/1000  ETA 3.2 s" on one terminal line.
-class ProgressBar {
-public:
-    void update(long done, long total) {
-        auto now = std::chrono::steady_clock::now();
-        if (done < total && now - lastDraw_ < std::chrono::milliseconds(100)) return;
-        lastDraw_ = now;
-        double fraction = total > 0 ? static_cast<double>(done) / total : 1.0;
-        double elapsed = std::chrono::duration<double>(now - start_).count();
-        double eta = fraction > 0 ? elapsed * (1 - fraction) / fraction : 0;
-        const int width = 30;
-        int filled = static_cast<int>(fraction * width);
-        std::fprintf(stderr, "\r[%s%s] %3d%%  %ld/%ld  ETA %.1f s ", std::string(filled, '#').c_str(),
-                     std::string(width - filled, '.').c_str(), static_cast<int>(fraction * 100), done, total, eta);
-        if (done >= total) std::fprintf(stderr, "\n");
-    }
-
-private:
-    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-    std::chrono::steady_clock::time_point lastDraw_{};
-};
-
 // Runs; a failure is printed as "soro: error: ..." and returns false (exit code 1).
 bool runReportingErrors(soro::Simulation& simulation, const soro::RunOptions& options, soro::RunSummary& summary) {
     try {
@@ -106,7 +87,8 @@ int runCommand(const CommonOptions& common, std::optional<double> duration, std:
     if (!duration && !samples) options.duration = 1.0;
     options.outputDirectory = output;
     options.stopRequested = &gStopRequested;
-    ProgressBar bar;
+    options.quiet = quiet;
+    soro::app::ProgressBar bar;
     const long first = 0;
     if (!quiet && isatty(STDERR_FILENO))
         options.progress = [&](const soro::SampleInfo& s, long last) { bar.update(s.index - first, last - first); };
@@ -290,6 +272,17 @@ int main(int argc, char** argv) {
     paper->add_flag("--no-figures", [&](std::int64_t) { experimentOptions.plotScript.clear(); }, "Do not make the PNG figures");
     paper->add_flag("--quiet", experimentOptions.quiet, "No line per experiment");
 
+    CLI::App* sweep = app.add_subcommand("sweep", "Run a design-variant sweep (docs/sweeps.md); under mpirun the variants are spread over the ranks");
+    soro::app::SweepCommandOptions sweepOptions;
+    sweepOptions.plotScript = SORO_PLOT_SWEEP_SCRIPT;
+    sweep->add_option("sweep", sweepOptions.sweepFile, "Sweep file (XML)")->required();
+    sweep->add_option("--jobs", sweepOptions.jobs, "Worker threads (per MPI rank), each with its own scenes (default 1)")->check(CLI::PositiveNumber);
+    sweep->add_option("--output", sweepOptions.outputDirectory, "Results directory (default soro-out/<sweep name>)");
+    sweep->add_flag("--resume", sweepOptions.resume, "Continue the sweep recorded in the output directory: skip the variants already there");
+    sweep->add_flag("--no-figures", [&](std::int64_t) { sweepOptions.plotScript.clear(); }, "Do not make the PNG figures");
+    sweep->add_flag("--quiet", sweepOptions.quiet, "No progress bar");
+    sweep->add_option("--plugin-path", common.pluginPaths, "Directory searched for RequiredPlugin libraries without a path");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -314,6 +307,13 @@ int main(int argc, char** argv) {
             sets.sets = experimentSets;
             experimentOptions.scene = makeSceneOptions(sets);
             return soro::app::runPaperExperiments(experimentOptions);
+        }
+        if (*sweep) {
+            sweepOptions.scene.pluginDirectories = common.pluginPaths;
+            sweepOptions.stop = &gStopRequested;
+            std::signal(SIGINT, requestStop);
+            std::signal(SIGTERM, requestStop);
+            return soro::app::runSweepCommand(sweepOptions);
         }
         if (*benchConstraint) return benchConstraintCommand(common, benchSamples, benchPerSample, benchSolver);
         if (*components) {

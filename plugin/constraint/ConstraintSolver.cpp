@@ -172,7 +172,7 @@ public:
             // Quasi-static: Newton on the coupled problem f_ext + f(x) + H(x)^T lambda = 0 with the
             // actuator conditions; its first iteration is the free motion of design.md with the
             // tensions held, each one solves the box QP on the linearization (Eq. 4-5, 9).
-            solveCoupled(x, lambda, constraints.deltaA, sample);
+            solveWithContinuation(x, lambda, constraints.deltaA, sample);
         } else if (stepper_->canReuseFactor()) {
             // Dynamic, one linearized implicit step with the tensions held on the factor held
             // (refreshed at x_k when refactorEvery / refactorDisplacement say so), then the
@@ -442,6 +442,51 @@ private:
         }
     }
 
+    // Newton did not converge on a quasi-static sample.
+    struct NewtonFailure : std::runtime_error {
+        using std::runtime_error::runtime_error;
+    };
+
+    // Quasi-static, with continuation: when Newton does not converge on the sample's commands, the
+    // sample is solved again from x_k in 2, 4, ... 2^newtonSubdivisions pieces, the commands
+    // interpolated from the actuators' state at x_k (displacement targets, within their limits,
+    // from delta_a,k; forces from lambda_k), each piece a Newton solve from the previous one's
+    // equilibrium. The equilibrium is the same (it depends on the final commands only); the path
+    // to it is shorter per piece, where the approximate corotational tangent still converges.
+    void solveWithContinuation(Eigen::VectorXd& x, Eigen::VectorXd& lambda, const Eigen::VectorXd& deltaAPrev, const SampleInfo& sample) {
+        const Eigen::VectorXd xStart = x, lambdaStart = lambda;
+        const std::vector<ActuatorCommand> commands = commands_;
+        const auto& actuators = component_.getActuators();
+        for (int pieces = 1;; pieces *= 2) {
+            try {
+                x = xStart;
+                lambda = lambdaStart;
+                for (int piece = 1; piece <= pieces; ++piece) {
+                    const double s = static_cast<double>(piece) / pieces;
+                    for (size_t i = 0; i < commands.size(); ++i) {
+                        const CableBase& cable = *actuators[i];
+                        const ActuatorCommand& c = commands[i];
+                        const Eigen::Index k = static_cast<Eigen::Index>(i);
+                        if (c.kind == ActuatorCommand::Kind::Displacement) {
+                            double target = std::clamp(c.value, -cable.maxNegativeDisp.get(), cable.maxPositiveDisp.get());
+                            target = std::clamp(target, deltaAPrev[k] - cable.maxDispVariation.get(), deltaAPrev[k] + cable.maxDispVariation.get());
+                            // The last piece keeps the command itself (its clamping is reported as usual).
+                            commands_[i].value = piece == pieces ? c.value : deltaAPrev[k] + s * (target - deltaAPrev[k]);
+                        } else if (c.kind == ActuatorCommand::Kind::Force) {
+                            commands_[i].value = piece == pieces ? c.value : lambdaStart[k] + s * (c.value - lambdaStart[k]);
+                        }
+                    }
+                    solveCoupled(x, lambda, deltaAPrev, sample);
+                }
+                commands_ = commands;
+                return;
+            } catch (const NewtonFailure&) {
+                commands_ = commands;
+                if (pieces >= (1 << component_.newtonSubdivisions.get())) throw;
+            }
+        }
+    }
+
     // Newton iterations on the coupled static problem: at each, the correction z of the force
     // residual and the compliance Y at x, the tensions from the box QP on
     // delta_a_free + W_aa (lambda_new - lambda) (targets, bounds), then dx = z + Y dlambda.
@@ -474,7 +519,7 @@ private:
             x += step * dx;
             lambda += step * (lambdaNew - lambda);
             dx *= step;
-            space_.newtonIterations = iteration;
+            ++space_.newtonIterations;
             history.push_back(dx.lpNorm<Eigen::Infinity>());
             if (!std::isfinite(history.back())) break;
             // Diverging (corrections 100x the first): stop early and report it.
@@ -483,8 +528,11 @@ private:
         }
         std::string text;
         for (double h : history) text += (text.empty() ? "" : ", ") + formatValue(h);
-        throw std::runtime_error(component_.describe() + ": the constrained Newton iterations did not converge at sample " +
-                                 std::to_string(sample.index) + " (corrections, mm: " + text + ")");
+        throw NewtonFailure(component_.describe() + ": the constrained Newton iterations did not converge at sample " +
+                            std::to_string(sample.index) + (component_.newtonSubdivisions.get() > 0
+                                                                 ? ", also in " + std::to_string(1 << component_.newtonSubdivisions.get()) + " pieces"
+                                                                 : std::string()) +
+                            " (corrections, mm: " + text + ")");
     }
 
     Eigen::MatrixXd calcActuatorRows(const Eigen::VectorXd& x) const {

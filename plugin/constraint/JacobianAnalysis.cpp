@@ -109,7 +109,7 @@ void JacobianAnalysisTask::atSample(const SampleInfo& sample, SimTK::State&) {
     }
 
     // The first near-singular sample is warned about.
-    if (last_.nearSingular && !warned_) {
+    if (last_.nearSingular && !warned_ && !context_.quiet) {
         warned_ = true;
         std::fprintf(stderr,
                      "soro: warning: %s: near-singular at sample %ld (t = %.6g s): smallest singular value of W_ea %.3g mm/mN < threshold %.3g "
@@ -120,7 +120,7 @@ void JacobianAnalysisTask::atSample(const SampleInfo& sample, SimTK::State&) {
 }
 
 void JacobianAnalysisTask::finish(const SampleInfo&, const SimTK::State&) {
-    if (statistics_.samples == 0) return;
+    if (statistics_.samples == 0 || context_.quiet) return;
     // One line: samples, near-singular count, smallest singular value seen, and the paper's
     // n < 3 case (fewer actuators than effector rows) when it applies.
     const JacobianReport& r = last_.report;

@@ -130,6 +130,11 @@ void ControllerTask::atSample(const SampleInfo& sample, SimTK::State&) {
         solverTask_ = dynamic_cast<ConstraintSolverTask*>(context_.findTask(component_.getSolver()));
         if (!solverTask_) throw std::runtime_error(component_.describe() + ": " + component_.getSolver().describe() + " has no task in this run");
     }
+    // Paused: no commands, and the observer solves at every sample (whoever drives it).
+    if (paused_) {
+        solverTask_->setHold(false);
+        return;
+    }
     // Between control samples the observer holds (it solves at the control samples only).
     solverTask_->setHold(!component_.isControlSample(sample.index + 1));
     if (!component_.isControlSample(sample.index)) return;
@@ -146,7 +151,10 @@ void ControllerTask::atSample(const SampleInfo& sample, SimTK::State&) {
         throw std::runtime_error(component_.describe() + ": " + measurement_->describe() + " gave " + std::to_string(measured.rows.size()) +
                                  " effector rows, expected " + std::to_string(space.deltaE.size()));
     out.measured = measured.rows;
-    out.goal = component_.calcGoalRows(sample.time, space);
+    out.goal = goalOverride_ ? *goalOverride_ : component_.calcGoalRows(sample.time, space);
+    if (out.goal.size() != space.deltaE.size())
+        throw std::runtime_error(component_.describe() + ": the run-time goal has " + std::to_string(out.goal.size()) +
+                                 " rows, the effectors " + std::to_string(space.deltaE.size()));
     out.errorNorm = (out.measured - out.goal).norm();
 
     // The law's commands for sample k+1.
@@ -211,7 +219,7 @@ void ControllerTask::atSample(const SampleInfo& sample, SimTK::State&) {
 }
 
 void ControllerTask::finish(const SampleInfo&, const SimTK::State&) {
-    if (statistics_.samples == 0) return;
+    if (statistics_.samples == 0 || context_.quiet) return;
     std::fprintf(stderr,
                  "soro: %s: %ld samples, error %.3g mm -> %.3g mm (mean %.3g, largest %.3g mm), %ld saturated samples; measurement: %s%s%s\n",
                  component_.describe().c_str(), statistics_.samples, statistics_.firstError, statistics_.lastError,

@@ -38,6 +38,7 @@
 #include <Eigen/Core>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -166,6 +167,13 @@ public:
     const ControlStatistics& getStatistics() const { return statistics_; }
     const MeasurementSource& getMeasurementSource() const { return *measurement_; }
 
+    // Run-time changes by a program driving the run (a design sweep, an interactive tool):
+    // the goal rows y_d for the next control samples instead of the goal link (std::nullopt: the
+    // link again), and a pause, during which the controller sends no commands (others may drive
+    // the actuators through the ConstraintSolverTask) and the observer solves at every sample.
+    void setGoal(std::optional<Eigen::VectorXd> rows) { goalOverride_ = std::move(rows); }
+    void setPaused(bool paused) { paused_ = paused; }
+
 private:
     const Controller& component_;
     const RunContext& context_;
@@ -175,6 +183,8 @@ private:
     std::unique_ptr<CommandSink> plant_;  // nullptr without a plant
     std::vector<ControlSample> history_;
     ControlStatistics statistics_;
+    std::optional<Eigen::VectorXd> goalOverride_;
+    bool paused_ = false;
 };
 
 }  // namespace soro

@@ -24,6 +24,8 @@ struct RunContext {
     // finish (tasks are all created before the first sample), e.g. for a controller to reach the
     // ConstraintSolver's task.
     std::function<SampleTask*(const Component&)> findTask;
+    // No end-of-run summary lines on stderr (runs made by a program, e.g. a sweep's variants).
+    bool quiet = false;
 };
 
 struct SampleInfo {

@@ -126,7 +126,7 @@ private:
     // ---- overrides: --set PATH=VALUE on the description ----
     void applyOverrides(ElementDesc& root) {
         for (const auto& o : options_.overrides) {
-            SourceLocation where{"--set " + o.path + "=" + o.value, 0, 0};
+            SourceLocation where = o.location.file.empty() ? SourceLocation{"--set " + o.path + "=" + o.value, 0, 0} : o.location;
             size_t dot = o.path.rfind('.');
             if (dot == std::string::npos || dot + 1 == o.path.size())
                 throw SceneError(where, "expected PATH=VALUE with PATH like Node/component.attribute");

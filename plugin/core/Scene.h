@@ -18,6 +18,9 @@ namespace soro {
 struct AttributeOverride {
     std::string path;
     std::string value;
+    // Where the override was written (a sweep file's <Set>); diagnostics about it point there.
+    // Empty file: "--set PATH=VALUE" (the command line).
+    SourceLocation location;
 };
 
 struct SceneOptions {

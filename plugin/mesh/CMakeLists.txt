@@ -1,4 +1,5 @@
-# soro_mesh: the mesh readers (numerics layer, no Simbody header; see docs/meshes.md).
+# soro_mesh: the mesh readers (numerics layer, no Simbody header; see docs/meshes.md) and the
+# convex hull of a point cloud (Qhull, reentrant qhull_r).
 soro_numerics_library(soro_mesh
   Cursor.cpp
   Scalars.cpp
@@ -9,5 +10,6 @@ soro_numerics_library(soro_mesh
   VtkXmlReader.cpp
   SurfaceReader.cpp
   MeshReader.cpp
+  ConvexHull.cpp
 )
-target_link_libraries(soro_mesh PRIVATE pugixml::pugixml ZLIB::ZLIB assimp::assimp)
+target_link_libraries(soro_mesh PRIVATE pugixml::pugixml ZLIB::ZLIB assimp::assimp Qhull::qhull_r)

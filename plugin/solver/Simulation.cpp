@@ -80,7 +80,7 @@ RunSummary Simulation::run(const RunOptions& options) {
     tasks_.clear();
     taskOwners_.clear();
     context_ = std::make_unique<RunContext>(RunContext{scene_, options.outputDirectory,
-                                                       [this](const Component& c) { return findTask(c); }});
+                                                       [this](const Component& c) { return findTask(c); }, options.quiet});
     for (Component* c : scene_.getComponents())
         if (auto task = c->makeSampleTask(*context_)) {
             taskOwners_.emplace_back(c, task.get());
@@ -97,6 +97,7 @@ RunSummary Simulation::run(const RunOptions& options) {
         options_ = nullptr;
     };
     try {
+        if (options.onStart) options.onStart(*this);
         // The initial sample, then Simbody steps from sample to sample.
         if (lastSample_ < first) sample(state_, first);
         std::unique_ptr<SimTK::Integrator> integrator = makeIntegrator(scene_);

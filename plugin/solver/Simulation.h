@@ -25,12 +25,18 @@ public:
     using std::runtime_error::runtime_error;
 };
 
+class Simulation;
+
 struct RunOptions {
     std::optional<double> duration;  // s; or
     std::optional<long> samples;     // number of samples after the current one
     std::string outputDirectory = ".";
     std::function<void(const SampleInfo& sample, long lastSample)> progress;  // after each sample
     const std::atomic<bool>* stopRequested = nullptr;  // checked at every sample (SIGINT/SIGTERM)
+    // Called once the run's tasks exist, before its first sample: a program sets run-time commands
+    // or goals on them (findTask), e.g. a design sweep driving the cables itself.
+    std::function<void(Simulation& simulation)> onStart;
+    bool quiet = false;  // RunContext::quiet: no end-of-run summary lines from the tasks
 };
 
 struct RunSummary {

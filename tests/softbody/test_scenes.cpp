@@ -1,4 +1,5 @@
-// Every scene in scenes/ (recursively, *.xml, except the parts in include/ folders) loads and runs a few samples without error, and its
+// Every scene in scenes/ (recursively, *.xml, except the parts in include/ folders and the sweep
+// files, tested in tests/sweep) loads and runs a few samples without error, and its
 // soft bodies stay finite (SoftRobots runs all its example scenes in CI). examples/ is tested in
 // tests/examples.
 #include "../core/SceneTestUtil.h"
@@ -18,11 +19,19 @@ using namespace soro::test;
 
 namespace {
 
+// A sweep file (root element <Sweep>), not a scene.
+bool isSweepFile(const std::filesystem::path& path) {
+    std::ifstream in(path);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    return text.find("<Sweep ") != std::string::npos;
+}
+
 std::vector<std::filesystem::path> allScenes() {
     std::vector<std::filesystem::path> scenes;
     for (const auto& entry : std::filesystem::recursive_directory_iterator(std::string(SORO_SOURCE_DIR) + "/scenes"))
         // include/ folders hold parts of scenes (<Include>), not scenes.
-        if (entry.is_regular_file() && entry.path().extension() == ".xml" && entry.path().parent_path().filename() != "include")
+        if (entry.is_regular_file() && entry.path().extension() == ".xml" && entry.path().parent_path().filename() != "include" &&
+            !isSweepFile(entry.path()))
             scenes.push_back(entry.path());
     std::sort(scenes.begin(), scenes.end());
     return scenes;
