@@ -197,8 +197,14 @@ void sendText(const std::string& text, int tag) {
     MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, 0, tag, MPI_COMM_WORLD);
 }
 
+// The next message from any rank. Polled with a short sleep: OpenMPI's blocking probe spins, and
+// would take a core from this rank's own workers.
 std::string receiveText(MPI_Status& status) {
-    MPI_Probe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
+    for (int arrived = 0;;) {
+        MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &arrived, &status);
+        if (arrived) break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
     int size = 0;
     MPI_Get_count(&status, MPI_CHAR, &size);
     std::string text(static_cast<size_t>(size), '\0');

@@ -442,7 +442,8 @@ private:
         }
     }
 
-    // Newton did not converge on a quasi-static sample.
+    // A failure that smaller steps may avoid: Newton not converging on a quasi-static sample, or
+    // W_aa not positive definite at an iterate (solveWithContinuation retries those).
     struct NewtonFailure : std::runtime_error {
         using std::runtime_error::runtime_error;
     };
@@ -634,10 +635,15 @@ private:
         const Eigen::VectorXd mode = eigen.eigenvectors().col(0);
         for (Eigen::Index r = 0; r < t; ++r)
             if (std::abs(mode[r]) > 0.1) names += (names.empty() ? "" : ", ") + component_.getActuators()[driven[r]]->describe();
-        throw std::runtime_error(component_.describe() + ": W_aa is singular at sample " + std::to_string(sampleIndex_) +
-                                 " (smallest eigenvalue " + formatValue(values[0]) + ", largest " + formatValue(largest) +
-                                 " mm/mN): the rows of " + names +
-                                 " are linearly dependent (for example two cables along the same path), so their tensions are undetermined");
+        if (values[0] < -1e-10 * largest)
+            throw NewtonFailure(component_.describe() + ": W_aa is not positive definite at sample " + std::to_string(sampleIndex_) +
+                                " (smallest eigenvalue " + formatValue(values[0]) + ", largest " + formatValue(largest) + " mm/mN, along " +
+                                names + "): the body's tangent with the cables' geometric stiffness is indefinite there (the "
+                                "robot buckling or snapping through under the tensions?)");
+        throw NewtonFailure(component_.describe() + ": W_aa is singular at sample " + std::to_string(sampleIndex_) +
+                            " (smallest eigenvalue " + formatValue(values[0]) + ", largest " + formatValue(largest) +
+                            " mm/mN): the rows of " + names +
+                            " are linearly dependent (for example two cables along the same path), so their tensions are undetermined");
     }
 
     void updateMappedPoints(SimTK::State& state, const Eigen::VectorXd& x) const {

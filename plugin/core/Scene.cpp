@@ -126,7 +126,8 @@ private:
     // ---- overrides: --set PATH=VALUE on the description ----
     void applyOverrides(ElementDesc& root) {
         for (const auto& o : options_.overrides) {
-            SourceLocation where = o.location.file.empty() ? SourceLocation{"--set " + o.path + "=" + o.value, 0, 0} : o.location;
+            const SourceLocation valueWhere = o.location.file.empty() ? SourceLocation{"--set " + o.path + "=" + o.value, 0, 0} : o.location;
+            const SourceLocation where = o.pathLocation.file.empty() ? valueWhere : o.pathLocation;
             size_t dot = o.path.rfind('.');
             if (dot == std::string::npos || dot + 1 == o.path.size())
                 throw SceneError(where, "expected PATH=VALUE with PATH like Node/component.attribute");
@@ -150,7 +151,7 @@ private:
                     element = next;
                 }
             }
-            element->setAttribute(attribute, o.value, where);
+            element->setAttribute(attribute, o.value, valueWhere);
         }
     }
 

@@ -21,6 +21,7 @@ struct AttributeOverride {
     // Where the override was written (a sweep file's <Set>); diagnostics about it point there.
     // Empty file: "--set PATH=VALUE" (the command line).
     SourceLocation location;
+    SourceLocation pathLocation;  // where PATH was written, for errors about it (empty file: `location`)
 };
 
 struct SceneOptions {

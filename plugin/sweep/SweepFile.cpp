@@ -124,6 +124,7 @@ Parameter readParameter(const ElementDesc& e) {
             throw SceneError(r.where("name"), "<Parameter>: name '" + p.name + "' may hold letters, digits and '_' only");
     p.path = r.text("path");
     p.location = e.location;
+    p.pathLocation = r.where("path");
     if (const AttributeDesc* v = r.find("values")) {
         p.values = splitLevels(v->value);
         if (p.values.empty() || std::any_of(p.values.begin(), p.values.end(), [](const std::string& s) { return s.empty(); }))
@@ -183,7 +184,7 @@ SweepFile readSweepFile(const std::string& path) {
             sweep.parameters.push_back(std::move(p));
         } else if (child.tag == "Set") {
             ElementReader s(child, {"path", "value"});
-            Assignment a{s.required("path"), s.required("value"), child.location, s.where("value")};
+            Assignment a{s.required("path"), s.required("value"), child.location, s.where("value"), s.where("path")};
             if (a.path.find('.') == std::string::npos)
                 throw SceneError(s.where("path"), "<Set>: attribute 'path': expected Node/component.attribute, got '" + a.path + "'");
             sweep.assignments.push_back(std::move(a));
@@ -315,10 +316,10 @@ std::vector<Variant> makeVariants(const SweepFile& sweep) {
         const Variables vars = getVariables(sweep, v);
         for (size_t i = 0; i < n; ++i)
             if (!sweep.parameters[i].path.empty())
-                v.overrides.push_back({sweep.parameters[i].path, v.values[i], sweep.parameters[i].location});
+                v.overrides.push_back({sweep.parameters[i].path, v.values[i], sweep.parameters[i].location, sweep.parameters[i].pathLocation});
         for (const Assignment& a : sweep.assignments) {
             try {
-                v.overrides.push_back({a.path, expandTemplate(a.valueTemplate, vars), a.valueLocation});
+                v.overrides.push_back({a.path, expandTemplate(a.valueTemplate, vars), a.valueLocation, a.pathLocation});
             } catch (const ExpressionError& e) {
                 // Point into the value: the attribute's location is that of its name, then ="
                 SourceLocation where = a.valueLocation;

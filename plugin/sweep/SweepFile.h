@@ -39,6 +39,7 @@ struct Parameter {
     std::optional<double> min, max;   // or a range
     int count = 0;                    // levels of a range in a grid
     SourceLocation location;
+    SourceLocation pathLocation;      // of the path attribute
 };
 
 struct Assignment {
@@ -46,6 +47,7 @@ struct Assignment {
     std::string valueTemplate;
     SourceLocation location;       // of the element
     SourceLocation valueLocation;  // of the value attribute (expression errors point into it)
+    SourceLocation pathLocation;   // of the path attribute
 };
 
 struct WorkspaceSettings {

@@ -3,6 +3,7 @@
 #include "core/Diagnostics.h"
 #include "core/XmlReader.h"
 
+#include <algorithm>
 #include <chrono>
 #include <mutex>
 #include <thread>
@@ -35,11 +36,25 @@ std::string SweepPlan::describe(const Variant& variant) const {
 void SweepPlan::validate(const std::vector<int>& which, size_t maxReported) const {
     std::vector<Diagnostic> all;
     size_t failed = 0;
+    // A diagnostic that every variant repeats (e.g. a Set path naming no element) is reported once,
+    // with the other variants in a note.
+    std::vector<std::pair<std::string, std::vector<int>>> seen;  // location + message -> the variants that repeat it
     for (int index : which) {
         const Variant& v = variants_.at(static_cast<size_t>(index));
         try {
             checkSceneForSweep(*buildVariant(v), sweep_);
         } catch (const SceneError& e) {
+            bool repeated = !e.diagnostics().empty();
+            for (const Diagnostic& d : e.diagnostics()) {
+                auto it = std::find_if(seen.begin(), seen.end(), [&](const auto& s) { return s.first == d.str(); });
+                if (it == seen.end()) repeated = false;
+            }
+            if (repeated) {
+                for (auto& s : seen)
+                    if (s.first == e.diagnostics().front().str()) s.second.push_back(v.index);
+                continue;
+            }
+            for (const Diagnostic& d : e.diagnostics()) seen.push_back({d.str(), {}});
             if (++failed > maxReported) continue;
             for (Diagnostic d : e.diagnostics()) {
                 d.message = "variant " + std::to_string(v.index) + " (" + describe(v) + "): " + d.message;
@@ -52,8 +67,17 @@ void SweepPlan::validate(const std::vector<int>& which, size_t maxReported) cons
                                    "variant " + std::to_string(v.index) + " sets " + o.path + "=\"" + o.value + "\" here"});
         }
     }
+    for (const auto& [text, variants] : seen)
+        if (!variants.empty()) {
+            std::string list;
+            for (size_t i = 0; i < variants.size() && i < 20; ++i) list += (i ? ", " : "") + std::to_string(variants[i]);
+            if (variants.size() > 20) list += ", ...";
+            all.push_back({Diagnostic::Severity::Note, sweep_.location,
+                           "the same error in " + std::to_string(variants.size()) + " more variants (" + list + ")"});
+            break;
+        }
     if (failed > maxReported)
-        all.push_back({Diagnostic::Severity::Note, sweep_.location, std::to_string(failed - maxReported) + " more variants fail in the same way or others"});
+        all.push_back({Diagnostic::Severity::Note, sweep_.location, std::to_string(failed - maxReported) + " more variants fail in other ways"});
     if (!all.empty()) throw SceneError(std::move(all));
 }
 

@@ -8,16 +8,5 @@
     <Parameter name="height" min="45" max="100"/>
     <Parameter name="radius" min="5" max="35"/>
 
-    <Set path="Diamond/North/points.position" value="0 {90 * (118 - height) / 73} {height}"/>
-    <Set path="Diamond/West/points.position" value="{-90 * (118 - height) / 73} 0 {height}"/>
-    <Set path="Diamond/South/points.position" value="0 {-90 * (118 - height) / 73} {height}"/>
-    <Set path="Diamond/East/points.position" value="{90 * (118 - height) / 73} 0 {height}"/>
-    <Set path="Diamond/North/north.pullPoint" value="0 {radius} -35"/>
-    <Set path="Diamond/West/west.pullPoint" value="{-radius} 0 -35"/>
-    <Set path="Diamond/South/south.pullPoint" value="0 {-radius} -35"/>
-    <Set path="Diamond/East/east.pullPoint" value="{radius} 0 -35"/>
-
-    <Workspace samples="40" nearSingular="0.01"/>
-    <Accuracy controller="Diamond/controller" targets="4" samples="30" tolerance="0.1"/>
-    <Rank metric="workspace_volume" order="max" top="5"/>
+    <Include file="include/diamond_placement.xml"/>
 </Sweep>

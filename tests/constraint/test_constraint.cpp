@@ -204,3 +204,34 @@ TEST(Constraint, LargePullReachesThePathIndependentEquilibrium) {
     EXPECT_EQ(once.space.lambda[0], 400);
     EXPECT_GT((once.space.deltaE - Eigen::Vector3d(100, 5, 5)).norm(), 10.0);
 }
+
+TEST(Constraint, ContinuationSolvesAPullThatOneNewtonSolveCannot) {
+    // The corotational beam held by two-sided cables along one side and the bottom, its top cable
+    // shortened 6 mm at once: the tip moves by about 33 mm and twists. In one piece an iterate
+    // makes W_aa indefinite (the approximate tangent overshooting into a buckled state); with
+    // newtonSubdivisions the sample is solved again in pieces, and reaches the equilibrium of six
+    // samples of 1 mm each (quasi-static elasticity has no path dependence).
+    auto beam = [](const std::string& solverAttributes, const std::string& northAttributes) {
+        const std::string twoSided = R"(value="0" minForce="-1e9")";
+        std::string s = cableBeamScene("large", {{"North", "north", "50 5 9  99 5 9", "-10 5 9", northAttributes},
+                                                 {"East", "east", "50 9 5  99 9 5", "-10 9 5", twoSided},
+                                                 {"Bottom", "bottom", "50 5 1  99 5 1", "-10 5 1", twoSided}});
+        s.replace(s.find(R"(<ConstraintSolver name="constraints"/>)"), 38,
+                  R"(<ConstraintSolver name="constraints" tolerance="1e-9" newtonIterations="200" )" + solverAttributes + "/>");
+        return s;
+    };
+    const std::string atOnce = R"(value="6" minForce="-1e9")";
+    try {
+        run(beam(R"(newtonSubdivisions="0")", atOnce), 1);
+        ADD_FAILURE() << "expected the one-piece solve to fail";
+    } catch (const std::exception& e) {
+        EXPECT_NE(std::string(e.what()).find("W_aa is not positive definite at sample 1"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("buckling or snapping through"), std::string::npos) << e.what();
+    }
+    const Result pieces = run(beam(R"(newtonSubdivisions="4")", atOnce), 1);
+    const Result steps = run(beam(R"(newtonSubdivisions="0")", R"(value="6" minForce="-1e9" maxDispVariation="1")"), 6);
+    EXPECT_NEAR(pieces.space.deltaA[0], 6, 1e-9);
+    EXPECT_NEAR(steps.space.deltaA[0], 6, 1e-9);
+    EXPECT_GT((pieces.space.deltaE - Eigen::Vector3d(100, 5, 5)).norm(), 30.0);
+    EXPECT_LT((pieces.x - steps.x).lpNorm<Eigen::Infinity>(), 1e-7);
+}

@@ -179,3 +179,28 @@ TEST(SweepFile, EveryShippedSweepReadsAndItsVariantsBuild) {
     }
     EXPECT_GE(sweeps, 1);
 }
+
+TEST(SweepFile, AnErrorEveryVariantRepeatsIsReportedOnceAtThePath) {
+    // A Set whose path names no element: the error points at path=, once, with a note for the
+    // other variants.
+    const std::string xml = sweepXml("", R"(    <Parameter name="via" values="40 50 60"/>
+    <Set path="Beam/Nort/points.position" value="{via} 5 9  99 5 9"/>
+)");
+    const std::string path = writeSweep("repeated", xml);
+    try {
+        SweepPlan plan(path);
+        plan.validate({0, 1, 2});
+        ADD_FAILURE() << "the path names no element";
+    } catch (const SceneError& e) {
+        ASSERT_EQ(e.diagnostics().size(), 2u) << e.what();
+        const Diagnostic& error = e.diagnostics()[0];
+        const auto [line, column] = lineColumn(xml, "path=\"Beam/Nort");
+        EXPECT_EQ(error.location.file, path);
+        EXPECT_EQ(error.location.line, line);
+        EXPECT_EQ(error.location.column, column);
+        EXPECT_NE(error.message.find("variant 0 (via=40): no element named 'Nort' in 'Beam' (did you mean 'North'?)"), std::string::npos)
+            << error.message;
+        EXPECT_EQ(e.diagnostics()[1].severity, Diagnostic::Severity::Note);
+        EXPECT_NE(e.diagnostics()[1].message.find("the same error in 2 more variants (1, 2)"), std::string::npos) << e.diagnostics()[1].message;
+    }
+}
