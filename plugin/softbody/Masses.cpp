@@ -33,8 +33,7 @@ void UniformMass::addLumpedMass(Eigen::VectorXd& m) const { addPerNode(nodeMass_
 void MeshMatrixMass::init(Scene& scene) {
     requireOnlyMass(*this);
     MechanicalObject& body = findNodeMechanicalObject(*this, scene);
-    const MeshSource* mesh = findNodeMesh(*this, scene);
-    if (!mesh || mesh->getTetrahedra().empty()) fail("needs tetrahedra: add a MeshTopology (or a mesh loader) to its node");
+    const MeshSource* mesh = &findNodeTetrahedra(*this, scene);
     size_t n = massDensity.get().size();
     if (n != 1 && n != mesh->getTetrahedra().size())
         fail(massDensity, "expected 1 value or one per tetrahedron (" + std::to_string(mesh->getTetrahedra().size()) + "), got " +

@@ -54,4 +54,16 @@ const MeshSource* findNodeMesh(const Component& user, Scene& scene) {
     return loader;
 }
 
+const MeshSource& findNodeTetrahedra(const Component& user, Scene& scene) {
+    const MeshSource* mesh = findNodeMesh(user, scene);
+    if (!mesh) user.fail("needs tetrahedra: add a MeshTopology (or a mesh loader) to its node");
+    if (mesh->getTetrahedra().empty()) {
+        const auto* source = dynamic_cast<const Component*>(mesh);
+        user.fail("needs tetrahedra, but " + (source ? source->describe() : std::string("the node's mesh")) + " has none (" +
+                  std::to_string(mesh->getPositions().size()) + " points, " + std::to_string(mesh->getTriangles().size()) +
+                  " triangles): a surface mesh, or a mesh file cut short?");
+    }
+    return *mesh;
+}
+
 }  // namespace soro

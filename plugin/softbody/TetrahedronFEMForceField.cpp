@@ -14,8 +14,7 @@ namespace {
 // The rest shape of the node's body and the node's tetrahedra, checked against each other.
 fem::TetElements nodeElements(const Component& user, Scene& scene) {
     MechanicalObject& body = findNodeMechanicalObject(user, scene);
-    const MeshSource* mesh = findNodeMesh(user, scene);
-    if (!mesh || mesh->getTetrahedra().empty()) user.fail("needs tetrahedra: add a MeshTopology (or a mesh loader) to its node");
+    const MeshSource* mesh = &findNodeTetrahedra(user, scene);
     if (static_cast<int>(mesh->getPositions().size()) != body.getNodeCount())
         user.fail("the mesh has " + std::to_string(mesh->getPositions().size()) + " nodes but " + body.describe() + " has " +
                   std::to_string(body.getNodeCount()));

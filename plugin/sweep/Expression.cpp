@@ -149,17 +149,17 @@ private:
     size_t pos_ = 0;
 };
 
-std::string formatNumber(double value) {
+}  // namespace
+
+std::string formatShortest(double value) {
     char buffer[32];
     auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
     return std::string(buffer, ec == std::errc() ? end : buffer);
 }
 
-}  // namespace
-
 double evaluateExpression(const std::string& expression, const Variables& variables) {
     double value = Parser(expression, variables).parseAll();
-    if (!std::isfinite(value)) throw ExpressionError(0, "'" + expression + "' is not finite (" + formatNumber(value) + ")");
+    if (!std::isfinite(value)) throw ExpressionError(0, "'" + expression + "' is not finite (" + formatShortest(value) + ")");
     return value;
 }
 
@@ -174,7 +174,7 @@ std::string expandTemplate(const std::string& text, const Variables& variables) 
             const size_t close = text.find('}', i + 1);
             if (close == std::string::npos) throw ExpressionError(i, "'{' without a closing '}'");
             try {
-                out += formatNumber(evaluateExpression(text.substr(i + 1, close - i - 1), variables));
+                out += formatShortest(evaluateExpression(text.substr(i + 1, close - i - 1), variables));
             } catch (const ExpressionError& e) {
                 throw ExpressionError(i + 1 + e.offset(), e.what());
             }

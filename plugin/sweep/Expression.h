@@ -27,6 +27,9 @@ using Variables = std::map<std::string, double>;
 // syntax error, a non-finite result).
 double evaluateExpression(const std::string& expression, const Variables& variables);
 
+// A number with the fewest digits that read back to the same double ("71.5068493150685", "60").
+std::string formatShortest(double value);
+
 // `text` with every "{expression}" replaced by its value (shortest round-trip formatting);
 // "{{" and "}}" stand for literal braces. Offsets in errors are into `text`.
 std::string expandTemplate(const std::string& text, const Variables& variables);

@@ -107,12 +107,6 @@ std::vector<std::string> splitLevels(const std::string& text) {
     return out;
 }
 
-std::string formatNumber(double value) {
-    char buffer[32];
-    auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
-    return std::string(buffer, ec == std::errc() ? end : buffer);
-}
-
 Parameter readParameter(const ElementDesc& e) {
     ElementReader r(e, {"name", "path", "values", "min", "max", "count"});
     Parameter p;
@@ -141,7 +135,7 @@ Parameter readParameter(const ElementDesc& e) {
         p.max = r.number("max");
         if (!p.min || !p.max) throw SceneError(e.location, "<Parameter> '" + p.name + "': give 'values', or 'min' and 'max'");
         if (*p.max < *p.min)
-            throw SceneError(r.where("max"), "<Parameter> '" + p.name + "': max " + formatNumber(*p.max) + " is below min " + formatNumber(*p.min));
+            throw SceneError(r.where("max"), "<Parameter> '" + p.name + "': max " + formatShortest(*p.max) + " is below min " + formatShortest(*p.min));
         p.count = static_cast<int>(r.integer("count", 0, 1));
     }
     return p;
@@ -269,7 +263,7 @@ std::vector<Variant> makeVariants(const SweepFile& sweep) {
         std::vector<std::string> out;
         const int count = std::max(p.count, 1);
         for (int i = 0; i < count; ++i)
-            out.push_back(formatNumber(count == 1 ? *p.min : *p.min + (*p.max - *p.min) * i / (count - 1)));
+            out.push_back(formatShortest(count == 1 ? *p.min : *p.min + (*p.max - *p.min) * i / (count - 1)));
         return out;
     };
     if (sweep.generator == "grid") {
@@ -302,7 +296,7 @@ std::vector<Variant> makeVariants(const SweepFile& sweep) {
                     table[i][j] = p.values[std::min(p.values.size() - 1, static_cast<size_t>(unit(random) * p.values.size()))];
                 } else {
                     const double u = sweep.generator == "latin" ? (strata[i] + unit(random)) / count : unit(random);
-                    table[i][j] = formatNumber(*p.min + (*p.max - *p.min) * u);
+                    table[i][j] = formatShortest(*p.min + (*p.max - *p.min) * u);
                 }
             }
         }

@@ -1,5 +1,7 @@
 #include "sweep/SweepResults.h"
 
+#include "sweep/Expression.h"
+
 #include <nlohmann/json.hpp>
 
 #include <fcntl.h>
@@ -41,11 +43,10 @@ void replaceFile(const std::string& path, const std::string& text) {
     fs::rename(temporary, path);
 }
 
+// NaN as an empty field.
 std::string formatNumber(double value) {
     if (!std::isfinite(value)) return std::isnan(value) ? "" : (value > 0 ? "inf" : "-inf");
-    char buffer[32];
-    auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
-    return std::string(buffer, ec == std::errc() ? end : buffer);
+    return formatShortest(value);
 }
 
 double parseNumber(const std::string& text) {

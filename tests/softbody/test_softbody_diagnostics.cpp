@@ -167,3 +167,15 @@ TEST(SoftBodyDiagnostics, MeshMatrixMassDensityCountMismatch) {
     expectSceneError(softScene({kFem, mass}), 7, col(mass, "massDensity"),
                      "MeshMatrixMass 'mass': attribute 'massDensity': expected 1 value or one per tetrahedron (12), got 2");
 }
+
+TEST(SoftBodyDiagnostics, MeshWithoutTetrahedra) {
+    // A VTK file whose cells are gone (cut after its points): the force field says which mesh has
+    // no tetrahedra, not that the node lacks one.
+    const auto path = freshDirectory("softbody-diagnostics-no-cells") / "points.vtk";
+    writeFile(path, "# vtk DataFile Version 3.0\npoints only\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 double\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n");
+    const std::string xml = sceneXml("<Node name=\"Body\">\n<MeshLoader name=\"loader\" filename=\"" + path.string() +
+                                     "\"/>\n<MechanicalObject src=\"@loader\"/>\n<TetrahedronFEMForceField name=\"fem\" youngModulus=\"100\" poissonRatio=\"0.3\"/>\n</Node>\n");
+    expectSceneErrorAt(xml, "<TetrahedronFEMForceField",
+                       "TetrahedronFEMForceField 'fem': needs tetrahedra, but MeshLoader 'loader' has none (4 points, 0 triangles): a surface mesh, "
+                       "or a mesh file cut short?");
+}
