@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <mutex>
 #include <thread>
@@ -48,6 +49,32 @@ struct Prepared {
     std::vector<int> pending;
     std::vector<Eigen::VectorXd> targets;
     std::string directory;
+};
+
+// Writes each finished variant (from any worker thread, or from the MPI receive loop) and keeps
+// the figures of the run: variants written, their summed busy time, the progress bar.
+class Recorder {
+public:
+    Recorder(SweepResults& results, long total, bool quiet)
+        : results_(results), total_(total), showProgress_(!quiet && isatty(STDERR_FILENO)) {}
+    void operator()(const VariantResult& r) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        results_.append(r);
+        busy_ += r.seconds;
+        ++written_;
+        if (showProgress_) bar_.update(written_, total_);
+    }
+    long getWritten() const { return written_; }
+    double getBusySeconds() const { return busy_; }
+
+private:
+    SweepResults& results_;
+    const long total_;
+    const bool showProgress_;
+    std::mutex mutex_;
+    ProgressBar bar_;
+    long written_ = 0;
+    double busy_ = 0;
 };
 
 // Reads the sweep, opens the results, checks a resumed sweep is the same sweep, validates the
@@ -257,27 +284,15 @@ int runUnderMpi(const SweepCommandOptions& options) {
         sendText(formatNumber(getPeakMemoryMB()), kTagDone);
     } else {
         // Rank 0: its share on worker threads, while this thread receives and writes.
-        std::mutex writeMutex;
-        ProgressBar bar;
-        const bool showProgress = !options.quiet && isatty(STDERR_FILENO);
-        long written = 0;
-        double busy = 0;
-        auto write = [&](const VariantResult& r) {
-            std::lock_guard<std::mutex> lock(writeMutex);
-            p.results->append(r);
-            busy += r.seconds;
-            ++written;
-            if (showProgress) bar.update(written, static_cast<long>(p.pending.size()));
-        };
+        Recorder record(*p.results, static_cast<long>(p.pending.size()), options.quiet);
         std::exception_ptr localFailure;
         std::thread local([&] {
             try {
-                runVariants(*p.plan, mine, p.targets, options.jobs, write, options.stop);
+                runVariants(*p.plan, mine, p.targets, options.jobs, std::ref(record), options.stop);
             } catch (...) {
                 localFailure = std::current_exception();
             }
         });
-        std::string memory = "rank 0 " + formatNumber(0) + " MB";
         std::vector<std::string> rankMemory(static_cast<size_t>(size));
         for (int done = 0; done < size - 1;) {
             MPI_Status status;
@@ -286,7 +301,7 @@ int runUnderMpi(const SweepCommandOptions& options) {
                 rankMemory[static_cast<size_t>(status.MPI_SOURCE)] = text;
                 ++done;
             } else {
-                write(deserialize(text));
+                record(deserialize(text));
             }
         }
         local.join();
@@ -299,10 +314,10 @@ int runUnderMpi(const SweepCommandOptions& options) {
             }
         }
         rankMemory[0] = formatNumber(getPeakMemoryMB());
-        memory.clear();
+        std::string memory;
         for (int r = 0; r < size; ++r) memory += (r ? ", " : "") + std::string("rank ") + std::to_string(r) + " " + rankMemory[static_cast<size_t>(r)] + " MB";
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        summarize(options, p, written, busy, wall, size * options.jobs, memory);
+        summarize(options, p, record.getWritten(), record.getBusySeconds(), wall, size * options.jobs, memory);
         if (options.stop && options.stop->load()) exitCode = 1;
     }
     MPI_Bcast(&exitCode, 1, MPI_INT, 0, MPI_COMM_WORLD);
@@ -321,29 +336,19 @@ int runSweepCommand(const SweepCommandOptions& options) {
     if (launchedByMpirun()) return runUnderMpi(options);
     Prepared p;
     if (int code = prepare(options, p, true)) return code;
-    ProgressBar bar;
-    const bool showProgress = !options.quiet && isatty(STDERR_FILENO);
-    long written = 0;
-    double busy = 0;
+    Recorder record(*p.results, static_cast<long>(p.pending.size()), options.quiet);
     const auto runStart = std::chrono::steady_clock::now();
     try {
-        runVariants(*p.plan, p.pending, p.targets, options.jobs,
-                    [&](const VariantResult& r) {
-                        p.results->append(r);
-                        busy += r.seconds;
-                        ++written;
-                        if (showProgress) bar.update(written, static_cast<long>(p.pending.size()));
-                    },
-                    options.stop);
+        runVariants(*p.plan, p.pending, p.targets, options.jobs, std::ref(record), options.stop);
     } catch (const std::exception& e) {
         std::cerr << "soro: error: " << e.what() << "\n";
         return 1;
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - runStart).count();
-    summarize(options, p, written, busy, wall, std::max(1, std::min<int>(options.jobs, static_cast<int>(p.pending.size()))),
+    summarize(options, p, record.getWritten(), record.getBusySeconds(), wall, std::max(1, std::min<int>(options.jobs, static_cast<int>(p.pending.size()))),
               formatNumber(getPeakMemoryMB()) + " MB (" + std::to_string(options.jobs) + " workers)");
     if (options.stop && options.stop->load()) {
-        std::cerr << "soro: sweep stopped by a signal: " << written << " variants recorded in this run; run again with --resume\n";
+        std::cerr << "soro: sweep stopped by a signal: " << record.getWritten() << " variants recorded in this run; run again with --resume\n";
         return 1;
     }
     return 0;

@@ -443,10 +443,17 @@ private:
     }
 
     // A failure that smaller steps may avoid: Newton not converging on a quasi-static sample, or
-    // W_aa not positive definite at an iterate (solveWithContinuation retries those).
-    struct NewtonFailure : std::runtime_error {
+    // W_aa not positive definite at an iterate (solveWithContinuation retries those; a singular
+    // W_aa, dependent cables, is not retried: no step size changes it).
+    struct StepFailure : std::runtime_error {
         using std::runtime_error::runtime_error;
     };
+
+    // A displacement target within the cable's limits and its per-sample variation from delta_a,k.
+    static double clampDisplacementTarget(const CableBase& cable, double value, double deltaAPrev) {
+        const double target = std::clamp(value, -cable.maxNegativeDisp.get(), cable.maxPositiveDisp.get());
+        return std::clamp(target, deltaAPrev - cable.maxDispVariation.get(), deltaAPrev + cable.maxDispVariation.get());
+    }
 
     // Quasi-static, with continuation: when Newton does not converge on the sample's commands, the
     // sample is solved again from x_k in 2, 4, ... 2^newtonSubdivisions pieces, the commands
@@ -469,8 +476,7 @@ private:
                         const ActuatorCommand& c = commands[i];
                         const Eigen::Index k = static_cast<Eigen::Index>(i);
                         if (c.kind == ActuatorCommand::Kind::Displacement) {
-                            double target = std::clamp(c.value, -cable.maxNegativeDisp.get(), cable.maxPositiveDisp.get());
-                            target = std::clamp(target, deltaAPrev[k] - cable.maxDispVariation.get(), deltaAPrev[k] + cable.maxDispVariation.get());
+                            const double target = clampDisplacementTarget(cable, c.value, deltaAPrev[k]);
                             // The last piece keeps the command itself (its clamping is reported as usual).
                             commands_[i].value = piece == pieces ? c.value : deltaAPrev[k] + s * (target - deltaAPrev[k]);
                         } else if (c.kind == ActuatorCommand::Kind::Force) {
@@ -481,7 +487,7 @@ private:
                 }
                 commands_ = commands;
                 return;
-            } catch (const NewtonFailure&) {
+            } catch (const StepFailure&) {
                 commands_ = commands;
                 if (pieces >= (1 << component_.newtonSubdivisions.get())) throw;
             }
@@ -529,7 +535,7 @@ private:
         }
         std::string text;
         for (double h : history) text += (text.empty() ? "" : ", ") + formatValue(h);
-        throw NewtonFailure(component_.describe() + ": the constrained Newton iterations did not converge at sample " +
+        throw StepFailure(component_.describe() + ": the constrained Newton iterations did not converge at sample " +
                             std::to_string(sample.index) + (component_.newtonSubdivisions.get() > 0
                                                                  ? ", also in " + std::to_string(1 << component_.newtonSubdivisions.get()) + " pieces"
                                                                  : std::string()) +
@@ -579,9 +585,7 @@ private:
             const CableBase& cable = *actuators[i];
             const ActuatorCommand& command = commands_[i];
             if (command.kind == ActuatorCommand::Kind::Displacement) {
-                // The target within the displacement limits and the per-sample variation.
-                double target = std::clamp(command.value, -cable.maxNegativeDisp.get(), cable.maxPositiveDisp.get());
-                target = std::clamp(target, deltaAPrev[i] - cable.maxDispVariation.get(), deltaAPrev[i] + cable.maxDispVariation.get());
+                const double target = clampDisplacementTarget(cable, command.value, deltaAPrev[i]);
                 clampedTarget[i] = target != command.value;
                 b[i] = target - space_.deltaAFree[i] + space_.Waa.row(i).dot(lambdaPrev);
                 lo[i] = cable.minForce.get();
@@ -636,14 +640,14 @@ private:
         for (Eigen::Index r = 0; r < t; ++r)
             if (std::abs(mode[r]) > 0.1) names += (names.empty() ? "" : ", ") + component_.getActuators()[driven[r]]->describe();
         if (values[0] < -1e-10 * largest)
-            throw NewtonFailure(component_.describe() + ": W_aa is not positive definite at sample " + std::to_string(sampleIndex_) +
+            throw StepFailure(component_.describe() + ": W_aa is not positive definite at sample " + std::to_string(sampleIndex_) +
                                 " (smallest eigenvalue " + formatValue(values[0]) + ", largest " + formatValue(largest) + " mm/mN, along " +
                                 names + "): the body's tangent with the cables' geometric stiffness is indefinite there (the "
                                 "robot buckling or snapping through under the tensions?)");
-        throw NewtonFailure(component_.describe() + ": W_aa is singular at sample " + std::to_string(sampleIndex_) +
-                            " (smallest eigenvalue " + formatValue(values[0]) + ", largest " + formatValue(largest) +
-                            " mm/mN): the rows of " + names +
-                            " are linearly dependent (for example two cables along the same path), so their tensions are undetermined");
+        throw std::runtime_error(component_.describe() + ": W_aa is singular at sample " + std::to_string(sampleIndex_) +
+                                 " (smallest eigenvalue " + formatValue(values[0]) + ", largest " + formatValue(largest) +
+                                 " mm/mN): the rows of " + names +
+                                 " are linearly dependent (for example two cables along the same path), so their tensions are undetermined");
     }
 
     void updateMappedPoints(SimTK::State& state, const Eigen::VectorXd& x) const {

@@ -36,25 +36,22 @@ std::string SweepPlan::describe(const Variant& variant) const {
 void SweepPlan::validate(const std::vector<int>& which, size_t maxReported) const {
     std::vector<Diagnostic> all;
     size_t failed = 0;
-    // A diagnostic that every variant repeats (e.g. a Set path naming no element) is reported once,
-    // with the other variants in a note.
-    std::vector<std::pair<std::string, std::vector<int>>> seen;  // location + message -> the variants that repeat it
+    // An error that variants repeat word for word (e.g. a Set path naming no element) is reported
+    // once, with the other variants in a note: the first such error's text -> the variants repeating it.
+    std::vector<std::pair<std::string, std::vector<int>>> seen;
     for (int index : which) {
         const Variant& v = variants_.at(static_cast<size_t>(index));
         try {
             checkSceneForSweep(*buildVariant(v), sweep_);
         } catch (const SceneError& e) {
-            bool repeated = !e.diagnostics().empty();
-            for (const Diagnostic& d : e.diagnostics()) {
-                auto it = std::find_if(seen.begin(), seen.end(), [&](const auto& s) { return s.first == d.str(); });
-                if (it == seen.end()) repeated = false;
-            }
-            if (repeated) {
-                for (auto& s : seen)
-                    if (s.first == e.diagnostics().front().str()) s.second.push_back(v.index);
+            std::string text;
+            for (const Diagnostic& d : e.diagnostics()) text += d.str() + "\n";
+            auto same = std::find_if(seen.begin(), seen.end(), [&](const auto& s) { return s.first == text; });
+            if (same != seen.end()) {
+                same->second.push_back(v.index);
                 continue;
             }
-            for (const Diagnostic& d : e.diagnostics()) seen.push_back({d.str(), {}});
+            seen.push_back({text, {}});
             if (++failed > maxReported) continue;
             for (Diagnostic d : e.diagnostics()) {
                 d.message = "variant " + std::to_string(v.index) + " (" + describe(v) + "): " + d.message;
