@@ -24,8 +24,13 @@ function(soro_add_numerics_test name lib)
     PROPERTIES ENVIRONMENT "OPENBLAS_NUM_THREADS=1\\;OMP_THREAD_LIMIT=1")
 endfunction()
 
-foreach(area core multibody softbody constraint control sweep mesh fem examples validation io experiments errors)
+foreach(area core multibody softbody constraint control sweep mesh fem examples validation io experiments errors robustness)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()
 endforeach()
+
+# The libFuzzer targets, their regression inputs and short fuzz runs (checking build only).
+if(SORO_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()

@@ -19,12 +19,19 @@ public:
         int filled = static_cast<int>(fraction * width);
         std::fprintf(stderr, "\r[%s%s] %3d%%  %ld/%ld  ETA %.1f s ", std::string(filled, '#').c_str(),
                      std::string(width - filled, '.').c_str(), static_cast<int>(fraction * 100), done, total, eta);
-        if (done >= total) std::fprintf(stderr, "\n");
+        drawn_ = done < total;
+        if (!drawn_) std::fprintf(stderr, "\n");
+    }
+    // Ends a line left unfinished (a run that failed or stopped), so that what follows starts a line.
+    void close() {
+        if (drawn_) std::fprintf(stderr, "\n");
+        drawn_ = false;
     }
 
 private:
     std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
     std::chrono::steady_clock::time_point lastDraw_{};
+    bool drawn_ = false;  // a line drawn and not ended
 };
 
 }  // namespace soro::app

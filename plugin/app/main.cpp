@@ -33,8 +33,17 @@
 namespace {
 
 std::atomic<bool> gStopRequested{false};
+volatile std::sig_atomic_t gStopSignal = 0;
 
-void requestStop(int) { gStopRequested = true; }
+// SIGINT / SIGTERM: the run stops at its next sample and closes its outputs; a second signal of
+// the same kind ends the process at once (the default action, restored here).
+void requestStop(int signal) {
+    gStopSignal = signal;
+    gStopRequested = true;
+    std::signal(signal, SIG_DFL);
+}
+
+const char* signalName(int signal) { return signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : "a signal"; }
 
 struct CommonOptions {
     std::string scene;
@@ -64,12 +73,16 @@ void printNotes(const soro::Scene& scene, bool quiet) {
     for (const auto& d : scene.getNotes()) std::cerr << d.str() << "\n";
 }
 
-// Runs; a failure is printed as "soro: error: ..." and returns false (exit code 1).
-bool runReportingErrors(soro::Simulation& simulation, const soro::RunOptions& options, soro::RunSummary& summary) {
+// Runs; a failure is printed as "soro: error: ..." (after ending the progress bar's line) and
+// returns false (exit code 1).
+bool runReportingErrors(soro::Simulation& simulation, const soro::RunOptions& options, soro::RunSummary& summary,
+                        soro::app::ProgressBar* bar = nullptr) {
     try {
         summary = simulation.run(options);
+        if (bar) bar->close();
         return true;
     } catch (const std::exception& e) {
+        if (bar) bar->close();
         std::cerr << "soro: error: " << e.what() << "\n";
         return false;
     }
@@ -96,14 +109,15 @@ int runCommand(const CommonOptions& common, std::optional<double> duration, std:
     std::signal(SIGTERM, requestStop);
 
     soro::RunSummary summary;
-    if (!runReportingErrors(simulation, options, summary)) return 1;
+    if (!runReportingErrors(simulation, options, summary, &bar)) return 1;
     if (!quiet) {
         std::printf("%s: %ld samples, %.6g s simulated, wall time %.3f s (%.3f ms per sample), outputs in %s\n",
                     scene->getName().c_str(), summary.samples, summary.simulatedTime, summary.wallSeconds,
                     summary.samples ? 1e3 * summary.wallSeconds / summary.samples : 0.0, output.c_str());
     }
     if (summary.stopped) {
-        std::cerr << "soro: stopped by a signal at t = " << summary.simulatedTime << " s; outputs closed\n";
+        std::cerr << "soro: stopped by " << signalName(gStopSignal) << " at sample " << summary.samples << " (t = "
+                  << soro::formatValue(summary.simulatedTime) << " s); outputs closed\n";
         return 1;
     }
     return 0;

@@ -231,6 +231,15 @@ public:
             }
         }
 
+        // The solved state checked (finite, no inverted element; finite tensions) before it is used.
+        if (sample.index > 0) {
+            component_.getSolver().checkSolvedState(x, v, component_);
+            for (int i = 0; i < m; ++i)
+                if (!std::isfinite(lambda[i]))
+                    throw std::runtime_error(component_.describe() + ": the tension of " + component_.getActuators()[i]->describe() +
+                                             " is not finite (" + formatValue(lambda[i]) + " mN)");
+        }
+
         // The measured results at x_{k+1}.
         space_.lambda = lambda;
         space_.deltaA = calcShortening(x);

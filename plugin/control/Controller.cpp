@@ -170,9 +170,12 @@ void ControllerTask::atSample(const SampleInfo& sample, SimTK::State&) {
     for (int i = 0; i < m; ++i) {
         ActuatorCommand& c = out.commands[i];
         const ActuatorLimits& l = limits[i];
-        if (c.kind != ActuatorCommand::Kind::HoldForce && !std::isfinite(c.value))
-            throw std::runtime_error(component_.describe() + ": non-finite command for " + space.actuators[i]->describe() + " at sample " +
-                                     std::to_string(sample.index));
+        if (c.kind != ActuatorCommand::Kind::HoldForce && !std::isfinite(c.value)) {
+            const bool force = c.kind == ActuatorCommand::Kind::Force;
+            throw std::runtime_error(component_.describe() + ": the control law returned a non-finite " + (force ? "force" : "displacement") +
+                                     " command for " + space.actuators[i]->describe() + " (" + formatValue(c.value) + (force ? " mN" : " mm") +
+                                     ")");
+        }
         double value = c.value;
         if (c.kind == ActuatorCommand::Kind::Force) {
             value = std::clamp(value, l.minForce, l.maxForce);

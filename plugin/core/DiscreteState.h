@@ -12,19 +12,29 @@
 
 namespace soro {
 
+// What SystemBuilder knows of every DiscreteState: its value copied between States of the system.
+class DiscreteStateBase {
+public:
+    virtual ~DiscreteStateBase() = default;
+    virtual void copyValue(const SimTK::State& from, SimTK::State& to) const = 0;
+};
+
 template <class T>
-class DiscreteState : public SimTK::Force::Custom::Implementation {
+class DiscreteState : public SimTK::Force::Custom::Implementation, public DiscreteStateBase {
 public:
     // Adds the variable to the system being built; the system owns it.
     static const DiscreteState* add(SystemBuilder& builder, T initial) {
         auto* variable = new DiscreteState(builder.updForces(), std::move(initial));
         SimTK::Force::Custom(builder.updForces(), variable);
+        builder.addDiscreteState(variable);
         return variable;
     }
     const T& get(const SimTK::State& state) const {
         return SimTK::Value<T>::downcast(forces_.getDiscreteVariable(state, index_)).get();
     }
     T& upd(SimTK::State& state) const { return SimTK::Value<T>::updDowncast(forces_.updDiscreteVariable(state, index_)).upd(); }
+    // T's assignment: no allocation when the sizes match (Eigen vectors).
+    void copyValue(const SimTK::State& from, SimTK::State& to) const override { upd(to) = get(from); }
 
     void realizeTopology(SimTK::State& state) const override {
         index_ = forces_.allocateDiscreteVariable(state, SimTK::Stage::Position, new SimTK::Value<T>(initial_));

@@ -5,6 +5,7 @@
 // phase order: soft-body solvers, then controllers, then outputs.
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace SimTK {
 class State;
@@ -40,8 +41,16 @@ public:
     virtual Phase getPhase() const = 0;
     // Called at every sample with the State at t_k (realized to Stage::Velocity); may change it.
     virtual void atSample(const SampleInfo& sample, SimTK::State& state) = 0;
-    // Called once when the run ends, normally or not: flush and close outputs.
+    // Called once when the run ends, normally or not: flush and close outputs. After a failure,
+    // `lastSample` and `state` are those of the last completed sample.
     virtual void finish(const SampleInfo& /*lastSample*/, const SimTK::State& /*state*/) {}
+    // Called when a run fails, before finish(): writes `state`, the State of the last completed
+    // sample `sample`, in this output's own format, to files named as that output's last good
+    // state (docs/outputs.md, "When a run fails"), and returns their paths. Tasks that write no
+    // states return none (the default).
+    virtual std::vector<std::string> writeLastGoodState(const SampleInfo& /*sample*/, const SimTK::State& /*state*/) {
+        return {};
+    }
 };
 
 }  // namespace soro

@@ -1,5 +1,7 @@
 #include "core/SystemBuilder.h"
 
+#include "core/DiscreteState.h"
+
 namespace soro {
 
 void SampleEventHandler::handleEvent(SimTK::State& state, SimTK::Real, bool& shouldTerminate) const {
@@ -40,6 +42,12 @@ const SimTK::MobilizedBody& SystemBuilder::getMobilizedBody(const Component* bod
 SimTK::MobilizedBody& SystemBuilder::updMobilizedBody(const Component* body) {
     if (!body) return matter_.updGround();
     return matter_.updMobilizedBody(bodies_.at(body));
+}
+
+void SystemBuilder::copyVariables(const SimTK::State& from, SimTK::State& to) const {
+    to.setTime(from.getTime());
+    to.setY(from.getY());
+    for (const DiscreteStateBase* variable : discreteStates_) variable->copyValue(from, to);
 }
 
 }  // namespace soro

@@ -9,6 +9,8 @@
 
 namespace soro {
 
+class DiscreteStateBase;
+
 // Fires exactly at t = k * dt (Simbody's PeriodicEventHandler) and hands the State to the
 // listener, which is the Simulation running the scene (one at a time per Scene).
 class SampleEventHandler : public SimTK::PeriodicEventHandler {
@@ -45,6 +47,14 @@ public:
     const SimTK::MobilizedBody& getMobilizedBody(const Component* body) const;
     SimTK::MobilizedBody& updMobilizedBody(const Component* body);
 
+    // The components' variables in the Simbody State (core/DiscreteState.h), registered as added.
+    void addDiscreteState(const DiscreteStateBase* variable) { discreteStates_.push_back(variable); }
+    // Copies what changes during a run from one State of this system into another: the time, the
+    // continuous variables y = {q, u, z} and every DiscreteState's value, without the cache (a
+    // fraction of a State copy's cost, which clones every cache entry). `to` must be a State of
+    // this system (e.g. an earlier copy of `from`); its cache is invalidated.
+    void copyVariables(const SimTK::State& from, SimTK::State& to) const;
+
 private:
     SimTK::MultibodySystem system_;
     SimTK::SimbodyMatterSubsystem matter_;
@@ -54,6 +64,7 @@ private:
     std::map<const Component*, SimTK::MobilizedBodyIndex> bodies_;
     std::map<const Component*, bool> built_;  // false while being built
     std::vector<const Component*> buildStack_;
+    std::vector<const DiscreteStateBase*> discreteStates_;  // owned by system_
 };
 
 }  // namespace soro

@@ -1,5 +1,7 @@
 #include "fem/SoftBodyModel.h"
 
+#include <Eigen/Geometry>
+
 namespace soro::fem {
 
 double SoftBodyModel::calcStrainEnergy(const Eigen::VectorXd& x) const {
@@ -30,6 +32,25 @@ SparseAssembler SoftBodyModel::makeAssembler() const { return SparseAssembler(no
 
 void SoftBodyModel::zeroFixed(Eigen::VectorXd& v) const {
     for (int dof : fixedDofs) v[dof] = 0;
+}
+
+namespace {
+// det [p1-p0, p2-p0, p3-p0] of the nodes of t in the 3n vector p.
+double edgeDeterminant(const Eigen::VectorXd& p, const Tet& t) {
+    const Vec3 p0 = p.segment<3>(3 * t[0]);
+    const Vec3 e1 = p.segment<3>(3 * t[1]) - p0, e2 = p.segment<3>(3 * t[2]) - p0, e3 = p.segment<3>(3 * t[3]) - p0;
+    return e1.dot(e2.cross(e3));
+}
+}  // namespace
+
+int SoftBodyModel::findInvertedElement(const Eigen::VectorXd& x, double& J) const {
+    for (size_t e = 0; e < tetrahedra.size(); ++e) {
+        const double det = edgeDeterminant(x, tetrahedra[e]);
+        if (det > 0) continue;
+        J = det / edgeDeterminant(restPositions, tetrahedra[e]);
+        return static_cast<int>(e);
+    }
+    return -1;
 }
 
 }  // namespace soro::fem

@@ -38,6 +38,10 @@ struct SoftBodyModel {
     SparseAssembler makeAssembler() const;
     // Zeroes the fixed DOFs of v.
     void zeroFixed(Eigen::VectorXd& v) const;
+    // The first tetrahedron inverted at x (det F <= 0, F = Ds Dm^-1: the current edge matrix Ds has
+    // a determinant of the opposite sign to the rest one, or zero), or -1; its det F in J. One
+    // determinant per element (rest elements have det Dm > 0: TetElements checks it at load).
+    int findInvertedElement(const Eigen::VectorXd& x, double& J) const;
 };
 
 }  // namespace soro::fem

@@ -41,8 +41,16 @@ void StaticNewton::factor(const Eigen::VectorXd& x, int iteration, const NewtonR
             solver_.factorize(K_);
         }
     } catch (const NotPositiveDefiniteError& e) {
+        // A node that no element holds has no stiffness at all: say so, it is a mesh problem.
+        const int node = e.getDof() / 3;
+        bool inElement = false;
+        for (const Tet& t : model_.tetrahedra)
+            inElement = inElement || t[0] == node || t[1] == node || t[2] == node || t[3] == node;
+        const std::string hint = inElement ? "is the body held by enough fixed nodes?"
+                                           : "node " + std::to_string(node) + " belongs to no tetrahedron and is not fixed: remove it "
+                                             "from the mesh or fix it";
         throw NewtonError("the tangent stiffness is not positive definite at Newton iteration " + std::to_string(iteration) +
-                              " (" + e.what() + "); is the body held by enough fixed nodes?",
+                              " (" + e.what() + "); " + hint,
                           report);
     } catch (const InvertedElementError& e) {
         throw NewtonError(std::string("Newton iteration ") + std::to_string(iteration) + ": " + e.what(), report);

@@ -93,12 +93,86 @@ void appendDataArray(std::string& out, const char* name, int components, const d
     out += "        </DataArray>\n";
 }
 
+}  // namespace
+
+// ---- VtuFormatter ----
+
+VtuFormatter::VtuFormatter(const MechanicalObject& body, const std::vector<fem::Tet>& tetrahedra, std::vector<std::string> fields,
+                           std::vector<const fem::TetForceField*> forceFields)
+    : body_(body), cellCount_(tetrahedra.size()), fields_(std::move(fields)), forceFields_(std::move(forceFields)) {
+    // Connectivity, offsets and types do not change: formatted once.
+    std::string connectivity, offsets, types;
+    for (size_t e = 0; e < tetrahedra.size(); ++e) {
+        for (int a = 0; a < 4; ++a) connectivity += (a ? " " : "         ") + std::to_string(tetrahedra[e][a]);
+        connectivity += '\n';
+        offsets += ' ' + std::to_string(4 * (e + 1));
+        types += " 10";
+    }
+    cells_ = "      <Cells>\n"
+             "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n" + connectivity +
+             "        </DataArray>\n"
+             "        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n         " + offsets +
+             "\n        </DataArray>\n"
+             "        <DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n         " + types +
+             "\n        </DataArray>\n"
+             "      </Cells>\n";
+}
+
+// One .vtu: points, cells and the chosen fields at this state.
+std::string VtuFormatter::format(const SimTK::State& state) const {
+    const SoftBodyState& soft = body_.getState(state);
+    const size_t n = soft.x.size();
+    std::string out = "<?xml version=\"1.0\"?>\n"
+                      "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+                      "  <UnstructuredGrid>\n"
+                      "    <Piece NumberOfPoints=\"" + std::to_string(body_.getNodeCount()) + "\" NumberOfCells=\"" +
+                      std::to_string(cellCount_) + "\">\n";
+
+    // Point data.
+    out += "      <PointData>\n";
+    bool vonMises = false;
+    for (const std::string& field : fields_) {
+        if (field == "displacement") {
+            Eigen::VectorXd u = soft.x - body_.getRestPositions();
+            appendDataArray(out, "displacement", 3, u.data(), n);
+        } else if (field == "velocity") {
+            appendDataArray(out, "velocity", 3, soft.v.data(), n);
+        } else if (field == "vonMises") {
+            vonMises = true;
+        }
+    }
+    out += "      </PointData>\n";
+
+    // Cell data: von Mises summed over the force fields; undefined elements as -1.
+    out += "      <CellData>\n";
+    if (vonMises) {
+        std::vector<double> stress(cellCount_, 0.0);
+        for (const fem::TetForceField* ff : forceFields_) {
+            std::vector<double> s = ff->calcVonMisesStress(soft.x);
+            for (size_t e = 0; e < s.size(); ++e) stress[e] += s[e];
+        }
+        for (double& s : stress)
+            if (!std::isfinite(s)) s = -1.0;
+        appendDataArray(out, "vonMises", 1, stress.data(), stress.size());
+    }
+    out += "      </CellData>\n";
+
+    out += "      <Points>\n";
+    appendDataArray(out, nullptr, 3, soft.x.data(), n);
+    out += "      </Points>\n";
+    out += cells_;
+    out += "    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
+    return out;
+}
+
+namespace {
+
 class VTKExporterTask : public SampleTask {
 public:
     VTKExporterTask(const VTKExporter& component, const RunContext& context)
         : component_(component), pvdPath_(resolveOutputPath(context, component.getBaseName() + ".pvd")),
-          stem_(std::filesystem::path(component.getBaseName()).filename().string()) {
-        makeCells();
+          stem_(std::filesystem::path(component.getBaseName()).filename().string()),
+          formatter_(component.getBody(), component.getMesh().getTetrahedra(), component.fields.get(), component.getForceFields()) {
         // An empty, valid collection from the start.
         writeFileAtomically(component_, pvdPath_, makeCollection());
     }
@@ -110,77 +184,19 @@ public:
         std::snprintf(suffix, sizeof suffix, "_%06ld.vtu", sample.index);
         const std::string file = stem_ + suffix;
         // The .vtu first, then the collection that lists it.
-        writeFileAtomically(component_, pvdPath_.parent_path() / file, makeGrid(state));
+        writeFileAtomically(component_, pvdPath_.parent_path() / file, formatter_.format(state));
         datasets_.push_back({sample.time, file});
         writeFileAtomically(component_, pvdPath_, makeCollection());
     }
 
+    // <base>_last_good.vtu beside the .pvd, which stays as it is (complete, the regular samples).
+    std::vector<std::string> writeLastGoodState(const SampleInfo&, const SimTK::State& state) override {
+        const std::filesystem::path path = pvdPath_.parent_path() / (stem_ + "_last_good.vtu");
+        writeFileAtomically(component_, path, formatter_.format(state));
+        return {path.string()};
+    }
+
 private:
-    // Connectivity, offsets and types do not change: formatted once.
-    void makeCells() {
-        const auto& tets = component_.getMesh().getTetrahedra();
-        std::string connectivity, offsets, types;
-        for (size_t e = 0; e < tets.size(); ++e) {
-            for (int a = 0; a < 4; ++a) connectivity += (a ? " " : "         ") + std::to_string(tets[e][a]);
-            connectivity += '\n';
-            offsets += ' ' + std::to_string(4 * (e + 1));
-            types += " 10";
-        }
-        cells_ = "      <Cells>\n"
-                 "        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n" + connectivity +
-                 "        </DataArray>\n"
-                 "        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n         " + offsets +
-                 "\n        </DataArray>\n"
-                 "        <DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n         " + types +
-                 "\n        </DataArray>\n"
-                 "      </Cells>\n";
-    }
-
-    // One .vtu: points, cells and the chosen fields at this state.
-    std::string makeGrid(const SimTK::State& state) const {
-        const MechanicalObject& body = component_.getBody();
-        const SoftBodyState& soft = body.getState(state);
-        const size_t n = soft.x.size();
-        std::string out = "<?xml version=\"1.0\"?>\n"
-                          "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
-                          "  <UnstructuredGrid>\n"
-                          "    <Piece NumberOfPoints=\"" + std::to_string(body.getNodeCount()) + "\" NumberOfCells=\"" +
-                          std::to_string(component_.getMesh().getTetrahedra().size()) + "\">\n";
-
-        // Point data.
-        out += "      <PointData>\n";
-        for (const std::string& field : component_.fields.get()) {
-            if (field == "displacement") {
-                Eigen::VectorXd u = soft.x - body.getRestPositions();
-                appendDataArray(out, "displacement", 3, u.data(), n);
-            } else if (field == "velocity") {
-                appendDataArray(out, "velocity", 3, soft.v.data(), n);
-            }
-        }
-        out += "      </PointData>\n";
-
-        // Cell data: von Mises summed over the force fields; undefined elements as -1.
-        out += "      <CellData>\n";
-        if (component_.hasField("vonMises")) {
-            std::vector<double> vonMises(component_.getMesh().getTetrahedra().size(), 0.0);
-            for (const fem::TetForceField* ff : component_.getForceFields()) {
-                std::vector<double> s = ff->calcVonMisesStress(soft.x);
-                for (size_t e = 0; e < s.size(); ++e) vonMises[e] += s[e];
-            }
-            for (double& s : vonMises)
-                if (!std::isfinite(s)) s = -1.0;
-            appendDataArray(out, "vonMises", 1, vonMises.data(), vonMises.size());
-        }
-        out += "      </CellData>\n";
-
-        out += "      <Points>\n";
-        appendDataArray(out, nullptr, 3, soft.x.data(), n);
-        out += "      </Points>\n";
-        out += cells_;
-        out += "    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
-        return out;
-    }
-
     // The .pvd: every file written so far, with its time.
     std::string makeCollection() const {
         std::string out = "<?xml version=\"1.0\"?>\n"
@@ -198,7 +214,7 @@ private:
     const VTKExporter& component_;
     const std::filesystem::path pvdPath_;
     const std::string stem_;  // file name part of the base name
-    std::string cells_;
+    const VtuFormatter formatter_;
     std::vector<std::pair<double, std::string>> datasets_;
 };
 

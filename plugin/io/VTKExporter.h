@@ -16,9 +16,17 @@
 // and the .pvd is rewritten completely after every exported sample, so whenever the run stops
 // the .pvd is a complete XML document listing only complete files.
 //
+// When the run fails, the state of the last completed sample is written as `<filename>_last_good.vtu`
+// (same fields), not listed in the .pvd (which lists the regular samples only).
+//
 // Needs a MechanicalObject and a mesh (MeshTopology or MeshLoader) in its node, with the same
 // number of nodes; vonMises also needs a force field on the same tetrahedra.
 #include "core/Component.h"
+#include "fem/ForceField.h"
+
+namespace SimTK {
+class State;
+}
 
 namespace soro {
 
@@ -27,6 +35,22 @@ class MeshSource;
 namespace fem {
 class TetForceField;
 }
+
+// The text of the .vtu files of one soft body (the format above) at given States: the cells are
+// formatted once. `fields` are names of VTKExporter::getFieldNames(); vonMises sums `forceFields`.
+class VtuFormatter {
+public:
+    VtuFormatter(const MechanicalObject& body, const std::vector<fem::Tet>& tetrahedra, std::vector<std::string> fields,
+                 std::vector<const fem::TetForceField*> forceFields = {});
+    std::string format(const SimTK::State& state) const;
+
+private:
+    const MechanicalObject& body_;
+    size_t cellCount_;
+    std::vector<std::string> fields_;
+    std::vector<const fem::TetForceField*> forceFields_;
+    std::string cells_;  // connectivity, offsets and types
+};
 
 class VTKExporter : public Component {
 public:

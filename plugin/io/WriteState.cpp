@@ -65,6 +65,42 @@ void writeFileAtomically(const Component& owner, const std::filesystem::path& pa
                                  "': " + error.message());
 }
 
+void appendCsvRow(std::string& text, const double* values, size_t count) {
+    for (size_t i = 0; i < count; ++i) appendNumber(text, values[i], i ? ',' : '\0');
+    text += '\n';
+}
+
+void collectStateReporters(const Node& node, std::vector<const Component*>& out) {
+    for (const auto& c : node.getComponents())
+        if (dynamic_cast<const StateReporter*>(c.get())) out.push_back(c.get());
+    for (const auto& n : node.getChildren()) collectStateReporters(*n, out);
+}
+
+std::string makeRigidBodyHeader(const Scene& scene, const std::vector<const Component*>& reporters, bool energy) {
+    // Component names, or paths where a name occurs twice in the scene.
+    std::map<std::string, int> uses;
+    for (const Component* c : scene.getComponents()) ++uses[c->getName()];
+    std::string header = "time";
+    for (const Component* c : reporters) {
+        std::string prefix = uses[c->getName()] > 1 ? c->getPath().substr(1) : c->getName();
+        for (const auto& column : dynamic_cast<const StateReporter*>(c)->getColumnNames()) header += "," + prefix + "." + column;
+    }
+    if (energy) header += ",energy.kinetic,energy.potential,energy.total";
+    return header + "\n";
+}
+
+void appendRigidBodyValues(const SystemBuilder& system, const std::vector<const Component*>& reporters, bool energy,
+                           const SimTK::State& state, std::vector<double>& values) {
+    values.push_back(state.getTime());
+    for (const Component* c : reporters) dynamic_cast<const StateReporter*>(c)->appendColumnValues(system, state, values);
+    if (energy) {
+        const SimTK::MultibodySystem& multibody = system.getSystem();
+        multibody.realize(state, SimTK::Stage::Dynamics);
+        double kinetic = multibody.calcKineticEnergy(state), potential = multibody.calcPotentialEnergy(state);
+        values.insert(values.end(), {kinetic, potential, kinetic + potential});
+    }
+}
+
 // ---- WriteState ----
 
 void WriteState::init(Scene& scene) {
@@ -78,20 +114,15 @@ void WriteState::init(Scene& scene) {
 
 namespace {
 
-void collectReporters(const Node& node, std::vector<const Component*>& out) {
-    for (const auto& c : node.getComponents())
-        if (dynamic_cast<const StateReporter*>(c.get())) out.push_back(c.get());
-    for (const auto& n : node.getChildren()) collectReporters(*n, out);
-}
-
 class WriteStateTask : public SampleTask {
 public:
     WriteStateTask(const WriteState& component, const RunContext& context)
         : component_(component), system_(context.scene.getSystem()), body_(component.getSoftBody()),
-          atEnd_(component.at.get() == "end"),
-          file_(component, resolveOutputPath(context, component.filename.get())) {
-        if (!body_) collectReporters(*component.getNode(), reporters_);
-        file_.write(makeHeader(context.scene));
+          atEnd_(component.at.get() == "end"), path_(resolveOutputPath(context, component.filename.get())),
+          file_(component, path_) {
+        if (!body_) collectStateReporters(*component.getNode(), reporters_);
+        header_ = makeHeader(context.scene);
+        file_.write(header_);
     }
     Phase getPhase() const override { return Phase::Output; }
 
@@ -105,6 +136,20 @@ public:
         }
     }
 
+    // at="end": the file's last sample; at="every": <stem>_last_good<ext>, the same format.
+    std::vector<std::string> writeLastGoodState(const SampleInfo& sample, const SimTK::State& state) override {
+        takeSnapshot(sample, state);
+        if (atEnd_) {
+            hasSnapshot_ = false;
+            file_.write(formatSnapshot());
+            return {path_.string()};
+        }
+        std::filesystem::path path = path_;
+        path.replace_filename(path_.stem().string() + "_last_good" + path_.extension().string());
+        writeFileAtomically(component_, path, header_ + formatSnapshot());
+        return {path.string()};
+    }
+
     void finish(const SampleInfo&, const SimTK::State&) override {
         if (atEnd_ && hasSnapshot_) {
             hasSnapshot_ = false;
@@ -116,16 +161,7 @@ public:
 private:
     std::string makeHeader(const Scene& scene) const {
         if (body_) return atEnd_ ? "node,x,y,z,ux,uy,uz\n" : "sample,time,node,x,y,z,ux,uy,uz\n";
-        // Component names, or paths where a name occurs twice in the scene.
-        std::map<std::string, int> uses;
-        for (const Component* c : scene.getComponents()) ++uses[c->getName()];
-        std::string header = "time";
-        for (const Component* c : reporters_) {
-            std::string prefix = uses[c->getName()] > 1 ? c->getPath().substr(1) : c->getName();
-            for (const auto& column : dynamic_cast<const StateReporter*>(c)->getColumnNames()) header += "," + prefix + "." + column;
-        }
-        if (component_.energy.get()) header += ",energy.kinetic,energy.potential,energy.total";
-        return header + "\n";
+        return makeRigidBodyHeader(scene, reporters_, component_.energy.get());
     }
 
     // The raw numbers of one sample: the rigid-body row, or the soft body's positions x (3n).
@@ -138,15 +174,7 @@ private:
             values_.assign(x.data(), x.data() + x.size());
             return;
         }
-        values_.push_back(state.getTime());
-        for (const Component* c : reporters_)
-            dynamic_cast<const StateReporter*>(c)->appendColumnValues(system_, state, values_);
-        if (component_.energy.get()) {
-            const SimTK::MultibodySystem& system = system_.getSystem();
-            system.realize(state, SimTK::Stage::Dynamics);
-            double kinetic = system.calcKineticEnergy(state), potential = system.calcPotentialEnergy(state);
-            values_.insert(values_.end(), {kinetic, potential, kinetic + potential});
-        }
+        appendRigidBodyValues(system_, reporters_, component_.energy.get(), state, values_);
     }
 
     // The rows of the snapshot, each made by the one row writer below.
@@ -172,17 +200,15 @@ private:
         return text_;
     }
 
-    // One CSV row: the numbers with 17 significant digits, comma separated.
-    void appendRow(const double* values, size_t count) {
-        for (size_t i = 0; i < count; ++i) appendNumber(text_, values[i], i ? ',' : '\0');
-        text_ += '\n';
-    }
+    void appendRow(const double* values, size_t count) { appendCsvRow(text_, values, count); }
 
     const WriteState& component_;
     const SystemBuilder& system_;
     const MechanicalObject* body_;
     const bool atEnd_;
+    const std::filesystem::path path_;
     OutputFile file_;
+    std::string header_;
     std::vector<const Component*> reporters_;
     SampleInfo sample_;
     bool hasSnapshot_ = false;

@@ -16,6 +16,10 @@
 // Either format is written every `every` samples (the initial state included) or, with at="end",
 // once for the last sample of the run. Numbers are written with 17 significant digits, so they
 // read back exactly; the rows of one sample are written whole and flushed.
+//
+// When the run fails: with at="every", the state of the last completed sample is written in the
+// same format (header included) to `<stem>_last_good<ext>` beside the file (state.csv:
+// state_last_good.csv); with at="end", to the file itself, as its last sample.
 #include "core/Component.h"
 
 #include <cstdio>
@@ -53,6 +57,17 @@ std::filesystem::path resolveOutputPath(const RunContext& context, const std::st
 
 // Appends `separator` (unless '\0') and v with 17 significant digits ("%.17g").
 void appendNumber(std::string& text, double v, char separator = ',');
+
+// The rigid-body format (above) of `reporters` (StateReporter components, in column order): the
+// header line, with the energy columns when `energy`, and the values of one sample (State
+// realized to Stage::Velocity) appended to `values`.
+std::string makeRigidBodyHeader(const Scene& scene, const std::vector<const Component*>& reporters, bool energy);
+void appendRigidBodyValues(const SystemBuilder& system, const std::vector<const Component*>& reporters, bool energy,
+                           const SimTK::State& state, std::vector<double>& values);
+// The StateReporter components of `node` and the nodes below it, in scene order.
+void collectStateReporters(const Node& node, std::vector<const Component*>& out);
+// Appends one CSV row: the numbers with 17 significant digits, comma separated, and a newline.
+void appendCsvRow(std::string& text, const double* values, size_t count);
 
 // An output file written in whole blocks: write() writes the text in one call and flushes it, so a
 // reader (or a run that stops) never sees a cut row. Errors throw std::runtime_error naming `owner`.

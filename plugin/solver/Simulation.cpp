@@ -1,5 +1,6 @@
 #include "solver/Simulation.h"
 
+#include "io/LastGoodState.h"
 #include "solver/MultibodyIntegrator.h"
 
 #include <algorithm>
@@ -43,6 +44,7 @@ Simulation::~Simulation() { scene_.updSystem().updSampleEvent().setListener(null
 
 void Simulation::reset() {
     state_ = scene_.getInitialState();
+    lastGood_ = state_;
     lastSample_ = -1;
 }
 
@@ -54,6 +56,7 @@ SampleTask* Simulation::findTask(const Component& component) const {
 
 void Simulation::setState(const SimTK::State& state) {
     state_ = state;
+    lastGood_ = state_;
     lastSample_ = std::lround(state_.getTime() / scene_.getSamplePeriod());
 }
 
@@ -61,8 +64,43 @@ void Simulation::sample(SimTK::State& state, long index) {
     SampleInfo info{index, state.getTime()};
     scene_.getSystem().getSystem().realize(state, SimTK::Stage::Velocity);
     for (auto& task : tasks_) task->atSample(info, state);
+    // Completed: the last good state if a later sample fails (its variables copied into the
+    // State kept for it: the soft bodies' x and v, the tensions, q and u; no cache).
+    scene_.getSystem().copyVariables(state, lastGood_);
     lastSample_ = index;
     if (options_ && options_->progress) options_->progress(info, finalSample_);
+}
+
+std::string Simulation::writeLastGoodState(const RunOptions& options) {
+    if (lastSample_ < 0) return "no sample was completed, so there is no last good state to write";
+    const SampleInfo last{lastSample_, lastGood_.getTime()};
+    const std::string when = "last good state (sample " + std::to_string(last.index) + ", t = " + formatValue(last.time) + " s)";
+    std::vector<std::string> files;
+    std::string problems;
+    try {
+        scene_.getSystem().getSystem().realize(lastGood_, SimTK::Stage::Velocity);
+    } catch (const std::exception& e) {
+        problems += std::string("; ") + e.what();
+    }
+    // Each output in its own format, else the fallback files.
+    for (auto& task : tasks_) {
+        try {
+            for (std::string& file : task->writeLastGoodState(last, lastGood_)) files.push_back(std::move(file));
+        } catch (const std::exception& e) {
+            problems += std::string("; ") + e.what();
+        }
+    }
+    if (files.empty()) {
+        try {
+            files = writeFallbackLastGoodState(scene_, lastGood_, last, options.outputDirectory);
+        } catch (const std::exception& e) {
+            problems += std::string("; ") + e.what();
+        }
+    }
+    std::string text;
+    for (const std::string& f : files) text += (text.empty() ? "" : ", ") + f;
+    if (files.empty()) return when + " not written" + (problems.empty() ? std::string(" (the scene has no state to write)") : problems);
+    return when + " written to " + text + (problems.empty() ? std::string() : " (but" + problems.substr(1) + ")");
 }
 
 RunSummary Simulation::run(const RunOptions& options) {
@@ -96,6 +134,7 @@ RunSummary Simulation::run(const RunOptions& options) {
         for (auto& task : tasks_) task->finish(last, state);
         options_ = nullptr;
     };
+    lastGood_ = state_;
     try {
         if (options.onStart) options.onStart(*this);
         // The initial sample, then Simbody steps from sample to sample.
@@ -114,9 +153,20 @@ RunSummary Simulation::run(const RunOptions& options) {
         summary.samples = lastSample_ - first;
         summary.simulatedTime = state_.getTime();
     } catch (const std::exception& e) {
-        finishTasks(state_);
-        throw RuntimeError("sample " + std::to_string(lastSample_ + 1) + " (t = " + formatValue((lastSample_ + 1) * dt) +
-                           " s): " + e.what());
+        // Stopped at the failing sample: back to the last completed one, written, outputs closed.
+        std::string message = "sample " + std::to_string(lastSample_ + 1) + " (t = " + formatValue((lastSample_ + 1) * dt) +
+                              " s): " + e.what();
+        if (options.writeLastGoodState) message += "; " + writeLastGoodState(options);
+        state_ = lastGood_;
+        for (auto& task : tasks_) {
+            try {
+                task->finish(SampleInfo{lastSample_, state_.getTime()}, state_);
+            } catch (const std::exception& closing) {
+                message += std::string("; while closing the outputs: ") + closing.what();
+            }
+        }
+        options_ = nullptr;
+        throw RuntimeError(message);
     }
     finishTasks(state_);
     summary.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

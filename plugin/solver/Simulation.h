@@ -9,6 +9,15 @@
 //
 // One Simulation at a time per Scene (the scene's sample event calls back into it); use one Scene
 // per thread to run variants in parallel.
+//
+// A failure in a sample (a solver not converging, a non-finite or inverted soft-body state, a
+// singular W_aa, a controller's non-finite command, ...: docs/errors.md, "Numerical failures")
+// stops the run at that sample: the State goes back to the one of the last completed sample
+// (its variables are copied after every sample: SystemBuilder::copyVariables), every task writes it as its last good state (SampleTask::
+// writeLastGoodState; when none does, writeFallbackLastGoodState writes the soft bodies and rigid
+// bodies, io/LastGoodState.h), the tasks finish (outputs closed) and run() throws a RuntimeError
+//   "sample K (t = T s): <component>: <what went wrong>; last good state (sample K-1, t = T' s)
+//    written to <files>".
 #include "core/Sample.h"
 #include "core/Scene.h"
 
@@ -37,6 +46,9 @@ struct RunOptions {
     // or goals on them (findTask), e.g. a design sweep driving the cables itself.
     std::function<void(Simulation& simulation)> onStart;
     bool quiet = false;  // RunContext::quiet: no end-of-run summary lines from the tasks
+    // On a failure, write the last good state (SampleTask::writeLastGoodState, or the fallback
+    // files) into outputDirectory; false: only close the outputs (e.g. a sweep's scratch runs).
+    bool writeLastGoodState = true;
 };
 
 struct RunSummary {
@@ -53,7 +65,8 @@ public:
     Simulation(const Simulation&) = delete;
     Simulation& operator=(const Simulation&) = delete;
 
-    // Runs from the current State; throws RuntimeError (outputs closed first).
+    // Runs from the current State; throws RuntimeError (last good state written, outputs closed
+    // first; the State is then that of the last completed sample).
     RunSummary run(const RunOptions& options);
     // Back to the scene's initial State (time 0).
     void reset();
@@ -65,9 +78,13 @@ public:
 
 private:
     void sample(SimTK::State& state, long index);
+    // After a failure: the last good state written by the tasks (or the fallback); the text for
+    // the error message ("last good state (sample K, t = T s) written to ...").
+    std::string writeLastGoodState(const RunOptions& options);
 
     Scene& scene_;
     SimTK::State state_;
+    SimTK::State lastGood_;  // the State of lastSample_ after its tasks (the last completed sample)
     std::vector<std::unique_ptr<SampleTask>> tasks_;  // of the current run, in phase order
     std::vector<std::pair<const Component*, SampleTask*>> taskOwners_;
     long lastSample_ = -1;

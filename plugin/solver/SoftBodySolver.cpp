@@ -6,6 +6,9 @@
 #include "solver/SparseLDLSolver.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
 
 namespace soro {
 
@@ -60,6 +63,58 @@ void SoftBodySolver::init(Scene& scene) {
     if (hasMass) {
         const Vec3 g = getNode()->getGravity();
         for (int i = 0; i < n; ++i) externalForce_.segment<3>(3 * i) += lumped.segment<3>(3 * i).cwiseProduct(g);
+    }
+}
+
+}  // namespace soro
+
+namespace soro {
+
+namespace {
+
+// v with `digits` significant digits, for messages.
+std::string formatShort(double v, int digits) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.*g", digits, v);
+    return buffer;
+}
+
+// "(1.5, nan, 0)": the 3 values of a node.
+std::string formatTriple(const Eigen::VectorXd& v, Eigen::Index node) {
+    return "(" + formatShort(v[3 * node], 6) + ", " + formatShort(v[3 * node + 1], 6) + ", " + formatShort(v[3 * node + 2], 6) + ")";
+}
+
+}  // namespace
+
+void SoftBodySolver::checkSolvedState(const Eigen::VectorXd& x, const Eigen::VectorXd& v, const Component& solvedBy) const {
+    // Non-finite values: the first node, and how many values in all.
+    auto requireFinite = [&](const Eigen::VectorXd& values, const char* what, const char* unit) {
+        if (values.allFinite()) return;
+        Eigen::Index first = 0;
+        while (std::isfinite(values[first])) ++first;
+        const long count = static_cast<long>((!values.array().isFinite()).count());
+        throw std::runtime_error(solvedBy.describe() + ": the solved state of " + body_->describe() + " is not finite: " + what +
+                                 " of node " + std::to_string(first / 3) + " = " + formatTriple(values, first / 3) + " " + unit + " (" +
+                                 std::to_string(count) + " non-finite values); the solve diverged (a load too large for the mesh, "
+                                 "or a time step too long?)");
+    };
+    requireFinite(x, "position", "mm");
+    requireFinite(v, "velocity", "mm/s");
+    // Inverted elements.
+    double J = 0;
+    const int e = model_.findInvertedElement(x, J);
+    if (e >= 0) {
+        const fem::Tet& t = model_.tetrahedra[static_cast<size_t>(e)];
+        const std::string element = "tetrahedron " + std::to_string(e) + " (nodes " + std::to_string(t[0]) + " " + std::to_string(t[1]) +
+                                    " " + std::to_string(t[2]) + " " + std::to_string(t[3]) + ")";
+        // Finite positions so large that the element's volume overflows: diverged too.
+        if (!std::isfinite(J))
+            throw std::runtime_error(solvedBy.describe() + ": the solved state of " + body_->describe() + " is not finite: the volume of " +
+                                     element + " overflows (positions up to " + formatShort(x.cwiseAbs().maxCoeff(), 3) +
+                                     " mm); the solve diverged (a load too large for the mesh, or a time step too long?)");
+        throw std::runtime_error(solvedBy.describe() + ": " + element + " of " + body_->describe() +
+                                 " is inverted in the solved state (det F = " + formatShort(J, 3) +
+                                 "); the deformation is beyond what the mesh can represent (a load too large, or a time step too long?)");
     }
 }
 

@@ -29,6 +29,11 @@ public:
     // with one, the ConstraintSolver drives the stepper and this returns nullptr.
     std::unique_ptr<SampleTask> makeSampleTask(const RunContext& context) const override;
     bool isDrivenByConstraints() const { return drivenByConstraints_; }
+    // Checks the state the sample's solve reached, before it goes into the Simbody State: every
+    // position x and velocity v (3n) finite, and no tetrahedron inverted (det F <= 0). Throws
+    // std::runtime_error naming `solvedBy` (this solver, or the ConstraintSolver driving it), the
+    // body and the first bad node or element. O(n + elements): run after every sample.
+    void checkSolvedState(const Eigen::VectorXd& x, const Eigen::VectorXd& v, const Component& solvedBy) const;
 
 protected:
     MechanicalObject* body_ = nullptr;

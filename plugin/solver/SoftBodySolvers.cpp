@@ -22,7 +22,7 @@ public:
         try {
             newton_.solve(x, load);
         } catch (const fem::NewtonError& e) {
-            throw std::runtime_error(solver_.describe() + ": " + e.what() + "; the last converged state is kept");
+            throw std::runtime_error(solver_.describe() + ": " + e.what());
         }
         v.setZero();
     }
@@ -70,7 +70,7 @@ public:
         try {
             for (int s = 0; s < solver_.substeps.get(); ++s) euler_.step(x, v, load, h_);
         } catch (const fem::NewtonError& e) {
-            throw std::runtime_error(solver_.describe() + ": " + e.what() + "; the last good state is kept");
+            throw std::runtime_error(solver_.describe() + ": " + e.what());
         }
         stepFactorIsCurrent_ = true;
     }
@@ -79,7 +79,7 @@ public:
         try {
             euler_.step(x, v, load, h_);
         } catch (const fem::NewtonError& e) {
-            throw std::runtime_error(solver_.describe() + ": " + e.what() + "; the last good state is kept");
+            throw std::runtime_error(solver_.describe() + ": " + e.what());
         }
         stepFactorIsCurrent_ = true;
     }
@@ -107,7 +107,7 @@ public:
         try {
             euler_.stepWithHeldFactor(x, v, load, h_);
         } catch (const fem::NewtonError& e) {
-            throw std::runtime_error(solver_.describe() + ": " + e.what() + "; the last good state is kept");
+            throw std::runtime_error(solver_.describe() + ": " + e.what());
         }
         stepFactorIsCurrent_ = true;
     }
@@ -139,6 +139,8 @@ public:
         if (sample.index == 0) return;
         SoftBodyState& body = solver_.getBody().updState(state);
         stepper_->freeMotion(body.x, body.v, solver_.getExternalForce());
+        // A failure stops the run here (Simulation then goes back to the last completed sample).
+        solver_.checkSolvedState(body.x, body.v, solver_);
     }
 
 private:

@@ -149,6 +149,7 @@ Evaluation evaluateDesign(Scene& scene, const SweepFile& sweep, const std::vecto
     RunOptions run;
     run.samples = 1 + static_cast<long>(schedule.size());
     run.outputDirectory = scratch;
+    run.writeLastGoodState = false;  // a failed variant is a row of the results, its state not kept
     run.quiet = true;
     run.stopRequested = &halt;
     run.onStart = [&](Simulation& s) {
@@ -224,6 +225,7 @@ Evaluation evaluateDesign(Scene& scene, const SweepFile& sweep, const std::vecto
             RunOptions control;
             control.samples = controller->getFirstSample() + controller->getSampleStride() * sweep.accuracy.samples;
             control.outputDirectory = scratch;
+            control.writeLastGoodState = false;
             control.quiet = true;
             control.stopRequested = &halt;
             control.onStart = [&](Simulation& s) {
