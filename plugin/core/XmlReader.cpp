@@ -37,11 +37,15 @@ struct Reader {
     std::vector<std::string> includeStack;  // canonical paths, outermost first
 
     ElementDesc readFile(const std::string& path, const SourceLocation& includedFrom) {
+        const SourceLocation where = includedFrom.file.empty() ? SourceLocation{path, 0, 0} : includedFrom;
+        std::error_code ec;
+        const fs::file_status status = fs::status(path, ec);
+        if (!fs::exists(status)) throw SceneError(where, "file not found: '" + path + "'");
+        // A directory or a device (/dev/zero) is never a scene: refuse it before reading.
+        if (fs::is_directory(status)) throw SceneError(where, "'" + path + "' is a directory, not a scene file");
+        if (!fs::is_regular_file(status)) throw SceneError(where, "'" + path + "' is not a regular file");
         std::ifstream in(path, std::ios::binary);
-        if (!in) {
-            std::string why = fs::exists(path) ? "cannot read file '" : "file not found: '";
-            throw SceneError(includedFrom.file.empty() ? SourceLocation{path, 0, 0} : includedFrom, why + path + "'");
-        }
+        if (!in) throw SceneError(where, "cannot read file '" + path + "'");
         std::stringstream buffer;
         buffer << in.rdbuf();
         return readText(buffer.str(), path);

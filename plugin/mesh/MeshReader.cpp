@@ -30,6 +30,7 @@ std::string loadFile(const std::string& path) {
     const auto status = std::filesystem::status(path, ec);
     if (!std::filesystem::exists(status)) fail(path, "cannot open the file: no such file");
     if (std::filesystem::is_directory(status)) fail(path, "cannot open the file: it is a directory");
+    if (!std::filesystem::is_regular_file(status)) fail(path, "cannot open the file: not a regular file");
     std::ifstream in(path, std::ios::binary);
     if (!in) fail(path, std::string("cannot open the file: ") + std::strerror(errno));
     std::ostringstream bytes;
@@ -91,8 +92,9 @@ Format sniff(std::string_view content) {
 
 }  // namespace
 
-VolumeMesh readMesh(const std::string& path) {
-    const std::string content = loadFile(path);
+VolumeMesh readMesh(const std::string& path) { return readMeshContent(loadFile(path), path); }
+
+VolumeMesh readMeshContent(std::string_view content, const std::string& path) {
     switch (sniff(content)) {
     case Format::Gmsh:
         return detail::readGmsh(content, path);

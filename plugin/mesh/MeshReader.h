@@ -12,6 +12,7 @@
 #include <array>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace soro::mesh {
@@ -35,6 +36,8 @@ public:
 // Reads the mesh at `path`. Checks the structure (counts, truncation, numbers, node references);
 // geometry is checked by validateMesh(). Throws MeshError.
 VolumeMesh readMesh(const std::string& path);
+// The same for bytes already in memory (`path` only names them in messages).
+VolumeMesh readMeshContent(std::string_view content, const std::string& path);
 
 struct ValidationReport {
     int reoriented = 0;  // inverted tetrahedra fixed by swapping their last two nodes

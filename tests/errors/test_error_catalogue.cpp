@@ -304,6 +304,15 @@ const std::vector<Entry>& catalogue() {
 </Node>
 )", "file=", "file not found: 'arm.xml'"));
         {
+            // A directory where the included file should be (was: read as an empty, malformed XML file).
+            Entry e = sceneEntry("IncludeIsADirectory", R"(<Node name="root">
+    <Include file="arm.xml"/>
+</Node>
+)", "file=", "'arm.xml' is a directory, not a scene file");
+            e.prepare = [](const fs::path& dir) { fs::create_directory(dir / "arm.xml"); };
+            c.push_back(e);
+        }
+        {
             const std::string scene = "<Node name=\"root\">\n    <Include file=\"arm.xml\"/>\n</Node>\n";
             const std::string arm = "<Group>\n    <Include file=\"scene.xml\"/>\n</Group>\n";
             Entry e{"CyclicInclude", {{"scene.xml", scene}, {"arm.xml", arm}}, nullptr, "scene.xml"};
@@ -544,6 +553,7 @@ TEST(ErrorCatalogue, LinkedValueOutOfRange) { expectEntry("LinkedValueOutOfRange
 TEST(ErrorCatalogue, MissingMeshFile) { expectEntry("MissingMeshFile"); }
 TEST(ErrorCatalogue, MeshFileIsADirectory) { expectEntry("MeshFileIsADirectory"); }
 TEST(ErrorCatalogue, MissingInclude) { expectEntry("MissingInclude"); }
+TEST(ErrorCatalogue, IncludeIsADirectory) { expectEntry("IncludeIsADirectory"); }
 TEST(ErrorCatalogue, CyclicInclude) { expectEntry("CyclicInclude"); }
 TEST(ErrorCatalogue, TruncatedGmshMesh) { expectEntry("TruncatedGmshMesh"); }
 TEST(ErrorCatalogue, TruncatedVtkMesh) { expectEntry("TruncatedVtkMesh"); }

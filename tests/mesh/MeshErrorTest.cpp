@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 namespace soro::mesh {
 namespace {
 
@@ -117,6 +119,41 @@ TEST(MeshErrors, VtuDamagedData) {
     text = vtu(m, o);
     const std::string broken = tempFile("broken.vtu", text.substr(0, text.find("</Cells>")));
     EXPECT_TRUE(hasSubstr(readError(broken), "XML error"));
+}
+
+TEST(MeshErrors, PlyHeaderIsCheckedBeforeAssimp) {
+    // A header assimp 5.2 spins on for minutes (found by fuzz_surface), counts the file cannot
+    // hold, unknown types: each a MeshError at its header line, before assimp is called.
+    const std::string head = "ply\nformat ascii 1.0\nelement vertex 8\n";
+    const std::string spin = tempFile("spin.ply", head + "p(operty float x\nproperty float y\nend_header\n");
+    EXPECT_EQ(readError(spin), spin + ":4: unknown PLY header statement 'p(operty'");
+    const std::string type = tempFile("type.ply", head + "property flot x\nend_header\n");
+    EXPECT_EQ(readError(type), type + ":4: unknown PLY type 'flot'");
+    const std::string many = tempFile("many.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 100000000\n"
+                                                  "property float x\nend_header\n0000");
+    EXPECT_EQ(readError(many), many + ":6: the file announces 100000000 a PLY element but only 4 bytes remain (truncated file?)");
+    const std::string open = tempFile("open.ply", head + "property float x\n");
+    EXPECT_EQ(readError(open), open + ":5: PLY header without end_header");
+}
+
+TEST(MeshErrors, FuzzingFindingsReadOrFailCleanly) {
+    // Every input the fuzzers found a crash, a hang or an abort with (tests/fuzz/regressions, also
+    // run by the fuzz targets in the checking build): a mesh or a MeshError, in the Release build too.
+    int files = 0;
+    for (const char* target : {"gmsh", "vtk_legacy", "vtk_xml", "surface"}) {
+        const std::filesystem::path dir = std::filesystem::path(SORO_SOURCE_DIR) / "tests/fuzz/regressions" / target;
+        if (!std::filesystem::exists(dir)) continue;
+        for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+            ++files;
+            try {
+                VolumeMesh mesh = readMesh(entry.path().string());
+                validateMesh(mesh, entry.path().string(), true);
+            } catch (const MeshError& e) {
+                EXPECT_EQ(std::string(e.what()).rfind(entry.path().string(), 0), 0u) << e.what();
+            }
+        }
+    }
+    EXPECT_GE(files, 2);
 }
 
 TEST(MeshErrors, UnknownFormat) {
