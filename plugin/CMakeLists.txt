@@ -35,6 +35,10 @@ target_link_libraries(soro
           Threads::Threads)
 target_include_directories(soro SYSTEM PUBLIC ${Simbody_INCLUDE_DIR})
 target_compile_options(soro PRIVATE -Wall -Wextra)
+# Simbody's and Eigen's headers are most of the compile time of every translation unit (<Simbody.h>
+# alone takes about 4 s of CPU): compiled once for the library. Never for the numerics libraries
+# (NDEBUG, no Simbody).
+target_precompile_headers(soro PRIVATE core/Simbody.h <Eigen/Core> <Eigen/Sparse>)
 
 configure_file(core/Version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/core/Version.h @ONLY)
 

@@ -1,14 +1,27 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# soro_add_test(NAME sources...): one GoogleTest executable per test area.
-function(soro_add_test name)
-  add_executable(${name} ${ARGN})
+# The flags of every soro test executable.
+function(soro_test_flags name)
   target_link_libraries(${name} PRIVATE soro::soro GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     SORO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SORO_BINARY_DIR="${PROJECT_BINARY_DIR}"
     SORO_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+endfunction()
+
+# GoogleTest, Simbody and Eigen precompiled once for all the test executables (they compile with
+# the same flags): soro_test_pch only exists to hold that header.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/soro_test_pch.cpp "int main() { return 0; }\n")
+add_executable(soro_test_pch ${CMAKE_CURRENT_BINARY_DIR}/soro_test_pch.cpp)
+soro_test_flags(soro_test_pch)
+target_precompile_headers(soro_test_pch PRIVATE <gtest/gtest.h> <Simbody.h> <Eigen/Core> <Eigen/Sparse>)
+
+# soro_add_test(NAME sources...): one GoogleTest executable per test area.
+function(soro_add_test name)
+  add_executable(${name} ${ARGN})
+  soro_test_flags(${name})
+  target_precompile_headers(${name} REUSE_FROM soro_test_pch)
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_BINARY_DIR} DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "OPENBLAS_NUM_THREADS=1\\;OMP_THREAD_LIMIT=1")
 endfunction()

@@ -1,0 +1,41 @@
+// The longer runs of `soro experiment paper` (label "long", outside the default CI run; about
+// 20 min on 2 cores): the disturbance and tracking pairs against the acceptance of the control
+// issue, and the closed loop stable and 3x better under other plant stiffnesses (E -30% and +30%
+// of the observer's).
+#include "ExperimentTestUtil.h"
+
+#include <tuple>
+
+using namespace soro::test;
+
+TEST(PaperExperiment, DisturbanceAndTrackingPairsMeetTheAcceptance) {
+    // CPCD/OPCD (the ball) and CTC/OTC (the circle): closed loop at least 3x better than open loop
+    // in average error, and below the paper's averages (CPCD 3.23 mm, CTC 1.94 mm).
+    const auto dir = freshDirectory("paper-others");
+    const CommandResult r = runSoro("experiment paper --only cpcd,opcd,ctc,otc --jobs 2 --no-figures --output " + dir.string());
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    const auto table = readTable(dir / "table1.csv");
+    for (const auto& [closed, open, paper] : {std::tuple<const char*, const char*, double>{"cpcd", "opcd", 3.23}, {"ctc", "otc", 1.94}}) {
+        ASSERT_TRUE(table.count(closed) && table.count(open)) << r.output;
+        const double c = table.at(closed).at("average_error_mm"), o = table.at(open).at("average_error_mm");
+        std::printf("%s %.3f mm, %s %.3f mm (x%.1f)\n", closed, c, open, o, o / c);
+        EXPECT_GE(o / c, 3.0) << closed;
+        EXPECT_LT(c, paper) << closed;
+    }
+    EXPECT_EQ(table.at("cpcd").at("mu"), 0.06);
+    EXPECT_EQ(table.at("ctc").at("mu"), 0.12);
+    // One period of tracking at T = 30 ms.
+    EXPECT_EQ(meanAfter(dir / "ctc.csv", "error_norm", -1).second, 1048);
+}
+
+
+TEST(PaperExperiment, ClosedLoopStaysBetterForPlantStiffnessErrors) {
+    // Plant E = 126 and 234 kPa: -30% and +30% of the observer's 180 kPa.
+    for (const double E : {126.0, 234.0}) {
+        const auto dir = freshDirectory("paper-E" + std::to_string(static_cast<int>(E)));
+        const CommandResult r = runSoro("experiment paper --only cpc,opc --jobs 2 --no-figures --output " + dir.string() +
+                                        " --set Plant/fem.youngModulus=" + std::to_string(E));
+        ASSERT_EQ(r.exitCode, 0) << r.output;
+        expectPairAccepted(dir, false);
+    }
+}
