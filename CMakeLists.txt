@@ -27,6 +27,23 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
 
+# The checking build (docs/robustness.md): SORO_SANITIZE instruments every target with those
+# sanitizers (e.g. address,undefined); SORO_BUILD_FUZZERS (clang only) also instruments it for
+# libFuzzer's coverage and builds the fuzz targets of tests/fuzz.
+set(SORO_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined (empty: none)")
+option(SORO_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
+if(SORO_SANITIZE)
+  add_compile_options(-fsanitize=${SORO_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${SORO_SANITIZE})
+endif()
+if(SORO_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SORO_BUILD_FUZZERS needs clang (libFuzzer): configure with CXX=clang++ CC=clang")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link
+    -fsanitize-coverage-ignorelist=${PROJECT_SOURCE_DIR}/tests/fuzz/coverage_ignorelist.txt)
+endif()
+
 option(SORO_BUILD_TESTS "Build the test suite" ON)
 option(SORO_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(SORO_BUILD_EXAMPLES "Build the example plugins" ON)

@@ -7,7 +7,10 @@
 //                                   refactorization, solve; ratio step / (factor + solve)
 // The deformed state: a smooth displacement field (strains up to ~2%), rotated by 30 degrees.
 // Counters: ns_per_tet, ms (per call) and, for NewtonStep, the breakdown. See docs/fem.md.
+//   Bind/1000                       BarycentricEmbedding of 1000 points (inside and up to 2 mm out)
+//                                   in a 4200-tetrahedron box (the Diamond mesh has 4147)
 #include "BenchMeshes.h"
+#include "fem/BarycentricEmbedding.h"
 #include "fem/CholmodSolver.h"
 #include "fem/CorotationalTetrahedronFEM.h"
 #include "fem/HyperelasticTetrahedronFEM.h"
@@ -23,6 +26,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <random>
 #include <string>
 
 namespace soro::fem::bench {
@@ -213,9 +217,24 @@ void registerCase(const std::string& mesh, const std::shared_ptr<LazyCase>& lazy
 
 }  // namespace
 
+void benchBind(benchmark::State& state) {
+    const Vec3 size(100, 100, 70);
+    const TetMesh mesh = makeBoxMesh(size, 10, 10, 7);
+    std::mt19937 rng(6);
+    std::uniform_real_distribution<double> u(0, 1);
+    std::vector<Vec3> points;
+    for (int i = 0; i < 1000; ++i)
+        points.push_back(Vec3(-2, -2, -2) + (size + Vec3(4, 4, 4)).cwiseProduct(Vec3(u(rng), u(rng), u(rng))));
+    for (auto _ : state) {
+        const BarycentricEmbedding embedding(mesh.points, mesh.tetrahedra, points, 4);
+        benchmark::DoNotOptimize(embedding.getNumPoints());
+    }
+}
+
 void registerForceFieldBenchmarks() {
     for (const auto& [name, cells] : {std::pair<const char*, int>{"box1k", 9}, {"box5k", 16}, {"box20k", 26}})
         registerCase(name, std::make_shared<LazyCase>([cells = cells] { return makeBoxBenchMesh(cells); }));
+    benchmark::RegisterBenchmark("Bind/1000", benchBind)->Unit(benchmark::kMillisecond)->UseRealTime();
     try {
         BenchMesh diamond = readDiamondBenchMesh();
         registerCase("diamond", std::make_shared<LazyCase>([diamond] { return diamond; }));

@@ -143,8 +143,13 @@ Parameter readParameter(const ElementDesc& e) {
 
 }  // namespace
 
-SweepFile readSweepFile(const std::string& path) {
-    ElementDesc root = readSceneFile(path);
+SweepFile readSweepFile(const std::string& path) { return readSweep(readSceneFile(path), path); }
+
+SweepFile readSweepText(const std::string& text, const std::string& virtualPath) {
+    return readSweep(readSceneText(text, virtualPath), virtualPath);
+}
+
+SweepFile readSweep(const ElementDesc& root, const std::string& path) {
     SweepFile sweep;
     sweep.file = path;
     sweep.location = root.location;

@@ -96,6 +96,10 @@ struct Variant {
 
 // Reads and checks a sweep file (not yet its variants). Throws SceneError.
 SweepFile readSweepFile(const std::string& path);
+// The same for a sweep file's text (`virtualPath` places it: the scene is relative to it).
+SweepFile readSweepText(const std::string& text, const std::string& virtualPath);
+// The same for an XML tree already read.
+SweepFile readSweep(const ElementDesc& root, const std::string& path);
 
 // Every variant of the sweep, numbered from 0, with its attribute overrides (the Set templates
 // expanded). Throws SceneError at the Parameter or Set that fails (an expression error names the

@@ -6,7 +6,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <random>
 #include <sstream>
 
@@ -201,20 +200,24 @@ TEST(BarycentricEmbedding, RejectsBadInput) {
     EXPECT_THROW(emb.addTransposedRows(Eigen::MatrixXd::Zero(1, 6), parent), std::invalid_argument);
 }
 
-TEST(BarycentricEmbedding, BindsAThousandPointsQuickly) {
-    // 10 x 10 x 7 hexahedra = 4200 tetrahedra (the Diamond mesh has 4147).
+TEST(BarycentricEmbedding, BindsAThousandPointsOfABoxLikeTheDiamondMesh) {
+    // 10 x 10 x 7 hexahedra = 4200 tetrahedra (the Diamond mesh has 4147), points inside and up to
+    // 2 mm outside: each one reproduced by its weights at rest, at the box's analytic distance.
+    // (The time this takes is measured by fem_bench's Bind/1000 benchmark.)
     const Vec3 size(100, 100, 70);
     const TetMesh mesh = makeBoxMesh(size, 10, 10, 7);
     std::mt19937 rng(6);
     std::vector<Vec3> points;
     for (int i = 0; i < 1000; ++i) points.push_back(randomPointIn(Vec3::Constant(-2), size + Vec3::Constant(2), rng));
-    const auto start = std::chrono::steady_clock::now();
     const BarycentricEmbedding emb(mesh.points, mesh.tetrahedra, points, 4);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    RecordProperty("bind_ms", std::to_string(ms));
-    std::cout << "[ bind ] 1000 points in 4200 tetrahedra: " << ms << " ms\n";
-    EXPECT_EQ(emb.getNumPoints(), 1000);
-    EXPECT_LT(ms, 100);
+    ASSERT_EQ(emb.getNumPoints(), 1000);
+    Eigen::VectorXd rest(3 * mesh.points.size());
+    for (size_t n = 0; n < mesh.points.size(); ++n) rest.segment<3>(3 * n) = mesh.points[n];
+    for (int i = 0; i < 1000; ++i) {
+        EXPECT_LT((emb.mapPoint(i, rest) - points[i]).norm(), 1e-9) << i;
+        const double outside = (-points[i]).cwiseMax(points[i] - size).cwiseMax(0.0).norm();
+        EXPECT_NEAR(emb.getDistance(i), outside, 1e-9) << i;
+    }
 }
 
 }  // namespace

@@ -86,7 +86,10 @@ TEST(SweepRun, TwoMpiRanksGiveTheSameResultsAsThreads) {
     const std::string sweep = (dir / "sweep.xml").string();
     const CommandResult threads = runSoro("sweep " + sweep + " --jobs 2 --output " + (dir / "threads").string() + " --no-figures --quiet");
     ASSERT_EQ(threads.exitCode, 0) << threads.output;
-    const std::string command = "OMPI_MCA_plm_rsh_agent= mpirun -np 2 --oversubscribe --allow-run-as-root " + soroCommand() + " sweep " + sweep +
+    // Leak checking is off for the ranks in the checking build: OpenMPI's runtime keeps what it
+    // allocates until exit, from components it unloads (no symbols to suppress); the sweep's own
+    // memory is checked by the threaded runs.
+    const std::string command = "ASAN_OPTIONS=detect_leaks=0 OMPI_MCA_plm_rsh_agent= mpirun -np 2 --oversubscribe --allow-run-as-root " + soroCommand() + " sweep " + sweep +
                                 " --output " + (dir / "mpi").string() + " --no-figures --quiet 2>&1";
     FILE* pipe = popen(command.c_str(), "r");
     std::string output;

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# A fuzzing campaign of one target of the checking build (docs/robustness.md):
+#   tests/fuzz/campaign.sh TARGET [RUNS]
+# TARGET: gmsh, vtk_legacy, vtk_xml, surface, scene, sweep. RUNS: executions (default 1000000), in
+# one process (run two campaigns side by side on two cores). The corpus grows in
+# build-sanitize/tests/fuzz/corpus/TARGET; findings land in build-sanitize/tests/fuzz/artifacts.
+# Needs `./setup.sh --test` (or the checking build's configure and build) first.
+# Prints libFuzzer's final figures: executions, coverage (cov: edges, ft: features), corpus.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+target=${1:?usage: tests/fuzz/campaign.sh TARGET [RUNS]}
+runs=${2:-1000000}
+build=${SORO_SANITIZE_BUILD_DIR:-build-sanitize}
+fuzzer=$build/bin/fuzz_$target
+dir=$build/tests/fuzz
+[ -x "$fuzzer" ] || { echo "campaign: no $fuzzer (run ./setup.sh --test first)" >&2; exit 2; }
+[ -d "$dir/seeds/$target" ] || "$build/bin/fuzz_seed_corpus" . "$dir/seeds" > /dev/null
+dict=()
+case $target in
+  gmsh | vtk_legacy | vtk_xml | sweep) dict=(-dict=tests/fuzz/dict/$target.dict) ;;
+  scene) dict=(-dict=$dir/seeds/scene.dict) ;;
+esac
+mkdir -p "$dir/corpus/$target" "$dir/artifacts"
+export OPENBLAS_NUM_THREADS=1 OMP_THREAD_LIMIT=1 LSAN_OPTIONS=suppressions=$PWD/tests/fuzz/lsan.supp
+start=$(date +%s)
+"$fuzzer" -runs="$runs" -timeout=1 -rss_limit_mb=2048 "${dict[@]}" \
+  -artifact_prefix="$dir/artifacts/$target-" -print_final_stats=1 "$dir/corpus/$target" "$dir/seeds/$target" \
+  2>&1 | tee "$dir/campaign-$target.log" | grep -aE "^#[0-9]+\s+(DONE|INITED)|stat::|ERROR|SUMMARY|Test unit written|==[0-9]+=="
+echo "campaign $target: $(( $(date +%s) - start )) s, log in $dir/campaign-$target.log"
