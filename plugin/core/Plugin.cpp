@@ -13,7 +13,8 @@ PluginLibrary::~PluginLibrary() {
 std::shared_ptr<PluginLibrary> loadPlugin(const std::string& path, const std::string& name, Registry& registry,
                                           const SourceLocation& where) {
     const std::string what = "RequiredPlugin '" + name + "': ";
-    if (!std::filesystem::exists(path)) throw SceneError(where, what + "plugin library not found: '" + path + "'");
+    std::error_code ec;  // a name too long for the system is "not found", not an exception
+    if (!std::filesystem::exists(path, ec)) throw SceneError(where, what + "plugin library not found: '" + path + "'");
     // An absolute path: dlopen must not search LD_LIBRARY_PATH or the system directories.
     std::string absolute = std::filesystem::absolute(path).string();
     void* handle = dlopen(absolute.c_str(), RTLD_NOW | RTLD_LOCAL);

@@ -180,7 +180,8 @@ private:
                 for (const std::string& file : {"lib" + name + ".so", name + ".so"}) {
                     fs::path candidate = fs::path(dir) / file;
                     tried.push_back(candidate.string());
-                    if (path.empty() && fs::exists(candidate)) path = candidate.string();
+                    std::error_code ec;  // a name too long for the system is not there
+                    if (path.empty() && fs::exists(candidate, ec)) path = candidate.string();
                 }
             }
             if (path.empty()) {

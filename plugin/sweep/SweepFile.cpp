@@ -159,7 +159,8 @@ SweepFile readSweep(const ElementDesc& root, const std::string& path) {
     fs::path scene = r.required("scene");
     if (scene.is_relative()) scene = fs::path(path).parent_path() / scene;
     sweep.scene = scene.lexically_normal().string();
-    if (!fs::exists(sweep.scene)) throw SceneError(r.where("scene"), "<Sweep>: attribute 'scene': no file " + sweep.scene);
+    std::error_code ec;  // a name too long for the system is "no file", not an exception
+    if (!fs::exists(sweep.scene, ec)) throw SceneError(r.where("scene"), "<Sweep>: attribute 'scene': no file " + sweep.scene);
     sweep.solver = r.text("solver");
     sweep.generator = r.text("generator", "grid");
     const std::vector<std::string> generators{"grid", "list", "random", "latin"};

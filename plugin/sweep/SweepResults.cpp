@@ -128,7 +128,8 @@ SweepResults::SweepResults(const std::string& directory, std::vector<std::string
       parameterNames_(std::move(parameterNames)),
       metricNames_(std::move(metricNames)) {
     fs::create_directories(directory);
-    const bool exists = fs::exists(csvPath_) && fs::file_size(csvPath_) > 0;
+    std::error_code ec;
+    const bool exists = fs::exists(csvPath_, ec) && fs::file_size(csvPath_, ec) > 0;
     if (exists && !resume)
         throw std::runtime_error(csvPath_ + " exists: pass --resume to continue that sweep, or choose another --output");
     const std::vector<std::string> header = getHeader();
@@ -152,7 +153,7 @@ SweepResults::SweepResults(const std::string& directory, std::vector<std::string
         // The JSON lines of the recorded variants, once each.
         std::string kept;
         std::set<int> seen;
-        std::stringstream in(fs::exists(jsonPath_) ? readText(jsonPath_) : std::string());
+        std::stringstream in(fs::exists(jsonPath_, ec) ? readText(jsonPath_) : std::string());
         std::string line;
         while (std::getline(in, line)) {
             if (in.eof()) break;  // no final newline: cut short
