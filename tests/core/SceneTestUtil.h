@@ -17,11 +17,25 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 namespace soro::test {
 
 // Wraps component elements in a root node; the first line of `body` is line 2 of the file.
 // Column of `token` on `line` (1-based), for lines of inline scenes.
+// The names of the tests of one GoogleTest suite in this executable, in declaration order (for
+// tests that check a document lists every test).
+inline std::vector<std::string> testNamesOfSuite(const std::string& suiteName) {
+    std::vector<std::string> names;
+    const auto* unit = ::testing::UnitTest::GetInstance();
+    for (int i = 0; i < unit->total_test_suite_count(); ++i) {
+        const auto* suite = unit->GetTestSuite(i);
+        if (suite->name() != suiteName) continue;
+        for (int j = 0; j < suite->total_test_count(); ++j) names.push_back(suite->GetTestInfo(j)->name());
+    }
+    return names;
+}
+
 inline int col(const std::string& line, const std::string& token) {
     size_t at = line.find(token);
     EXPECT_NE(at, std::string::npos) << token;

@@ -578,13 +578,7 @@ TEST(ErrorCatalogue, SweepUnknownGenerator) { expectEntry("SweepUnknownGenerator
 // ---- the catalogue against docs/errors.md ----
 
 TEST(ErrorCatalogueDocument, EveryEntryHasItsTest) {
-    std::vector<std::string> tests;
-    const auto* unit = ::testing::UnitTest::GetInstance();
-    for (int i = 0; i < unit->total_test_suite_count(); ++i) {
-        const auto* suite = unit->GetTestSuite(i);
-        if (std::string(suite->name()) != "ErrorCatalogue") continue;
-        for (int j = 0; j < suite->total_test_count(); ++j) tests.push_back(suite->GetTestInfo(j)->name());
-    }
+    const std::vector<std::string> tests = testNamesOfSuite("ErrorCatalogue");
     for (const Entry& e : catalogue()) EXPECT_NE(std::find(tests.begin(), tests.end(), e.name), tests.end()) << "no TEST for " << e.name;
     EXPECT_EQ(tests.size(), catalogue().size());
 }

@@ -478,12 +478,6 @@ TEST(RobustnessDocument, EveryFailureClassIsDocumentedWithItsTest) {
         const size_t from = at + marker.size();
         documented.insert(section.substr(from, section.find('`', from) - from));
     }
-    std::set<std::string> tests;
-    const auto* unit = ::testing::UnitTest::GetInstance();
-    for (int i = 0; i < unit->total_test_suite_count(); ++i) {
-        const auto* suite = unit->GetTestSuite(i);
-        if (std::string(suite->name()) != "Robustness") continue;
-        for (int j = 0; j < suite->total_test_count(); ++j) tests.insert(suite->GetTestInfo(j)->name());
-    }
-    EXPECT_EQ(documented, tests);
+    const std::vector<std::string> names = testNamesOfSuite("Robustness");
+    EXPECT_EQ(documented, std::set<std::string>(names.begin(), names.end()));
 }
