@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <numeric>
 #include <random>
 #include <set>
@@ -45,7 +46,7 @@ public:
         if (!v) throw SceneError(a->location, "<" + element_.tag + ">: attribute '" + name + "': expected a number, got '" + a->value + "'");
         return v;
     }
-    long integer(const std::string& name, long fallback, long least) const {
+    long integer(const std::string& name, long fallback, long least, long most = std::numeric_limits<int>::max()) const {
         const AttributeDesc* a = find(name);
         if (!a) return fallback;
         long v = 0;
@@ -54,6 +55,9 @@ public:
             throw SceneError(a->location, "<" + element_.tag + ">: attribute '" + name + "': expected an integer, got '" + a->value + "'");
         if (v < least)
             throw SceneError(a->location, "<" + element_.tag + ">: attribute '" + name + "': must be at least " + std::to_string(least) +
+                                              ", got " + a->value);
+        if (v > most)
+            throw SceneError(a->location, "<" + element_.tag + ">: attribute '" + name + "': must be at most " + std::to_string(most) +
                                               ", got " + a->value);
         return v;
     }
@@ -136,7 +140,7 @@ Parameter readParameter(const ElementDesc& e) {
         if (!p.min || !p.max) throw SceneError(e.location, "<Parameter> '" + p.name + "': give 'values', or 'min' and 'max'");
         if (*p.max < *p.min)
             throw SceneError(r.where("max"), "<Parameter> '" + p.name + "': max " + formatShortest(*p.max) + " is below min " + formatShortest(*p.min));
-        p.count = static_cast<int>(r.integer("count", 0, 1));
+        p.count = static_cast<int>(r.integer("count", 0, 1, kMaxVariants));
     }
     return p;
 }
@@ -167,13 +171,13 @@ SweepFile readSweep(const ElementDesc& root, const std::string& path) {
     if (std::find(generators.begin(), generators.end(), sweep.generator) == generators.end())
         throw SceneError(r.where("generator"), "<Sweep>: attribute 'generator': expected grid, list, random or latin, got '" + sweep.generator + "'" +
                                                    didYouMean(sweep.generator, generators));
-    sweep.count = static_cast<int>(r.integer("count", 0, 1));
+    sweep.count = static_cast<int>(r.integer("count", 0, 1, kMaxVariants));
     if ((sweep.generator == "random" || sweep.generator == "latin") && sweep.count == 0)
         throw SceneError(root.location, "<Sweep>: generator '" + sweep.generator + "' needs 'count' (the number of variants)");
     if ((sweep.generator == "grid" || sweep.generator == "list") && r.find("count"))
         throw SceneError(r.where("count"), "<Sweep>: 'count' is for the random and latin generators; a " + sweep.generator +
                                                " sweep has as many variants as its " + (sweep.generator == "grid" ? "levels give" : "<Variant> elements"));
-    sweep.seed = static_cast<std::uint64_t>(r.integer("seed", 1, 0));
+    sweep.seed = static_cast<std::uint64_t>(r.integer("seed", 1, 0, std::numeric_limits<long>::max()));
 
     std::vector<const ElementDesc*> variants;
     for (const ElementDesc& child : root.children) {
@@ -231,8 +235,19 @@ SweepFile readSweep(const ElementDesc& root, const std::string& path) {
         if (sweep.generator == "latin" && !p.values.empty())
             throw SceneError(p.location, "<Parameter> '" + p.name + "': the latin generator needs 'min' and 'max' (a range to stratify), not 'values'");
     }
+    if (sweep.generator == "grid") {
+        double product = 1;
+        for (const Parameter& p : sweep.parameters)
+            product *= p.values.empty() ? std::max(p.count, 1) : static_cast<double>(p.values.size());
+        if (product > kMaxVariants)
+            throw SceneError(root.location, "<Sweep>: the grid has " + formatShortest(product) + " variants (the product of the parameters' levels), more than " +
+                                                std::to_string(kMaxVariants));
+    }
     if (sweep.generator == "list") {
         if (variants.empty()) throw SceneError(root.location, "<Sweep generator=\"list\">: no <Variant> element");
+        if (variants.size() > static_cast<size_t>(kMaxVariants))
+            throw SceneError(root.location, "<Sweep generator=\"list\">: " + std::to_string(variants.size()) + " <Variant> elements, more than " +
+                                                std::to_string(kMaxVariants));
         for (const ElementDesc* v : variants) {
             std::vector<std::string> names;
             for (const Parameter& p : sweep.parameters) names.push_back(p.name);

@@ -71,6 +71,11 @@ struct RankSettings {
     int top = 5;
 };
 
+// The most variants one sweep may have (a random or latin `count`, a grid's product of levels):
+// 100,000 variants of a robot that takes seconds each are already days of computing; a larger
+// number is a typo, refused before anything is generated.
+constexpr int kMaxVariants = 100000;
+
 struct SweepFile {
     std::string file;         // the sweep file
     SourceLocation location;  // of <Sweep>

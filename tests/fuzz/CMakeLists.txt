@@ -55,8 +55,9 @@ foreach(target gmsh vtk_legacy vtk_xml surface scene sweep)
   set(regressions ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${target})
   file(GLOB inputs ${regressions}/*)
   if(inputs)
-    add_test(NAME fuzz.${target}.regressions COMMAND fuzz_${target} -runs=0 ${regressions})
-    set_tests_properties(fuzz.${target}.regressions PROPERTIES LABELS fuzz
+    # -timeout: an input that once hung fails here instead of running for libFuzzer's 20 minutes.
+    add_test(NAME fuzz.${target}.regressions COMMAND fuzz_${target} -runs=0 -timeout=${SORO_FUZZ_TIMEOUT} ${regressions})
+    set_tests_properties(fuzz.${target}.regressions PROPERTIES LABELS fuzz FIXTURES_REQUIRED fuzz_seeds
       ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
   endif()
   file(MAKE_DIRECTORY ${fuzz_dir}/artifacts)

@@ -125,6 +125,13 @@ TEST(SweepFile, BadFilesNameTheFileLineAndColumn) {
     expectSweepErrorAt(sweepXml("", param + kSet + "    <Workspace samples=\"2\"/>\n"), "samples=", "must be at least 4");
     expectSweepErrorAt(sweepXml("generator=\"list\"", "    <Parameter name=\"via\" min=\"1\" max=\"2\"/>\n    <Variant vai=\"1\"/>\n" + kSet), "vai=",
                        "unknown attribute 'vai' (did you mean 'via'?)");
+    // Variant counts beyond kMaxVariants are refused before anything is generated (found by
+    // fuzz_sweep: count="0111111111111118" ran out of time and memory).
+    expectSweepErrorAt(sweepXml("generator=\"latin\" count=\"0111111111111118\"", "    <Parameter name=\"via\" min=\"1\" max=\"2\"/>\n" + kSet),
+                       "count=", "must be at most 100000, got 0111111111111118");
+    expectSweepErrorAt(sweepXml("", "    <Parameter name=\"via\" min=\"1\" max=\"2\" count=\"100001\"/>\n" + kSet), "count=", "must be at most 100000");
+    expectSweepErrorAt(sweepXml("", "    <Parameter name=\"via\" min=\"1\" max=\"2\" count=\"1000\"/>\n    <Parameter name=\"b\" min=\"1\" max=\"2\" count=\"101\"/>\n" + kSet),
+                       "<Sweep", "the grid has 101000 variants (the product of the parameters' levels), more than 100000");
     expectSweepErrorAt("<?xml version=\"1.0\"?>\n<Sweep scene=\"missing.xml\">\n" + param + "</Sweep>\n", "scene=", "no file");
     expectSweepErrorAt("<?xml version=\"1.0\"?>\n<Node name=\"root\"/>\n", "<Node", "the root element of a sweep file must be <Sweep>");
     // An expression error points into the value, at the unknown name, and names the variant.
