@@ -5,6 +5,9 @@
 # one process (run two campaigns side by side on two cores). The corpus grows in
 # build-sanitize/tests/fuzz/corpus/TARGET; findings land in build-sanitize/tests/fuzz/artifacts.
 # Needs `./setup.sh --test` (or the checking build's configure and build) first.
+# SORO_FUZZ_FORK=N runs N worker processes (libFuzzer -fork=N; RUNS counts all their executions):
+# the surface target spends most of its time in page faults of assimp's 1 MiB read buffer, which
+# AddressSanitizer maps afresh for every input (about 250 inputs/s on one core here).
 # Prints libFuzzer's final figures: executions, coverage (cov: edges, ft: features), corpus.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -23,7 +26,9 @@ esac
 mkdir -p "$dir/corpus/$target" "$dir/artifacts"
 export OPENBLAS_NUM_THREADS=1 OMP_THREAD_LIMIT=1 LSAN_OPTIONS=suppressions=$PWD/tests/fuzz/lsan.supp
 start=$(date +%s)
-"$fuzzer" -runs="$runs" -timeout=1 -rss_limit_mb=2048 "${dict[@]}" \
+fork=()
+[ -n "${SORO_FUZZ_FORK:-}" ] && fork=(-fork="$SORO_FUZZ_FORK")
+"$fuzzer" "${fork[@]}" -runs="$runs" -timeout=1 -rss_limit_mb=2048 "${dict[@]}" \
   -artifact_prefix="$dir/artifacts/$target-" -print_final_stats=1 "$dir/corpus/$target" "$dir/seeds/$target" \
   2>&1 | tee "$dir/campaign-$target.log" | grep -aE "^#[0-9]+\s+(DONE|INITED)|stat::|ERROR|SUMMARY|Test unit written|==[0-9]+=="
 echo "campaign $target: $(( $(date +%s) - start )) s, log in $dir/campaign-$target.log"
