@@ -10,6 +10,7 @@ soro_numerics_library(soro_fem
   TetMass.cpp
   SparseAssembler.cpp
   CholmodSolver.cpp
+  CholmodOpenMP.cpp
   SoftBodyModel.cpp
   StaticNewton.cpp
   ImplicitEuler.cpp

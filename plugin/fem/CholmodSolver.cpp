@@ -1,10 +1,13 @@
 #include "fem/CholmodSolver.h"
 
+#include "fem/CholmodOpenMP.h"
+
 #include <cholmod.h>
 #include <dlfcn.h>
 #include <malloc.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdlib>
 #include <map>
 #include <mutex>
@@ -26,22 +29,27 @@ const char* statusName(int status) {
     }
 }
 
-// A non-owning cholmod_sparse over the assembler's upper CSC arrays. CHOLMOD's API takes
-// non-const pointers but analyze/factorize only read A.
-cholmod_sparse wrapUpper(const SparseUpperView& A) {
+// A non-owning cholmod_sparse over CSC arrays of one triangle of a symmetric matrix (stype +1:
+// upper, -1: lower). CHOLMOD's API takes non-const pointers but analyze/factorize only read A.
+cholmod_sparse wrapTriangle(int n, int nonZeros, const int* columnStarts, const int* rows, const double* values, int stype) {
     cholmod_sparse S{};
-    S.nrow = S.ncol = static_cast<size_t>(A.rows());
-    S.nzmax = static_cast<size_t>(A.nonZeros());
-    S.p = const_cast<int*>(A.outerIndexPtr());
-    S.i = const_cast<int*>(A.innerIndexPtr());
-    S.x = const_cast<double*>(A.valuePtr());
-    S.stype = 1;  // upper triangle stored
+    S.nrow = S.ncol = static_cast<size_t>(n);
+    S.nzmax = static_cast<size_t>(nonZeros);
+    S.p = const_cast<int*>(columnStarts);
+    S.i = const_cast<int*>(rows);
+    S.x = const_cast<double*>(values);
+    S.stype = stype;
     S.itype = CHOLMOD_INT;
     S.xtype = CHOLMOD_REAL;
     S.dtype = CHOLMOD_DOUBLE;
     S.sorted = 1;
     S.packed = 1;
     return S;
+}
+
+cholmod_sparse wrapUpper(const SparseUpperView& A) {
+    return wrapTriangle(static_cast<int>(A.rows()), static_cast<int>(A.nonZeros()), A.outerIndexPtr(), A.innerIndexPtr(),
+                        A.valuePtr(), 1);
 }
 
 }  // namespace
@@ -72,22 +80,36 @@ struct CholmodSolver::Impl {
     };
     std::map<int, Workspace> workspaces;
     std::shared_ptr<const void> pattern;  // pattern analyzed into L
-    std::vector<int> fixedDofs;
+    std::vector<int> fixedFactorRows;     // the fixed DOFs, in the factor's order
+
+    // CHOLMOD factors P A P^T, handed to it already permuted and in the triangle its factorization
+    // reads directly (lower for the supernodal code, upper for the simplicial one), with the
+    // natural ordering. Handing it A's upper triangle with its ordering instead makes every
+    // factorization build the permuted transpose first (cholmod_ptranspose): measured 0.7 ms of
+    // the 2.4 ms factorization of the Diamond mesh.
+    std::vector<int> perm;                // perm[k]: the DOF of A at factor row/column k
+    std::vector<int> permutedStarts, permutedRows;
+    std::vector<double> permutedValues;
+    std::vector<int> slotOf;              // entry k of A's upper CSC is permutedValues[slotOf[k]]
+    int permutedStype = 1;                // +1 upper, -1 lower
+    std::string orderingName = "none";
     int n = 0;
     int analyses = 0;
     bool factored = false;
 
     Impl() {
         keepFreedMemory();
+        // Finds libcholmod's code for CholmodOpenMP.cpp once, and links that file into every
+        // program that uses this solver (also from the static soro_fem).
+        (void)cholmodRegionsRunInline();
         cholmod_start(&common);
         common.print = 0;  // failures are reported by exceptions, not printed
-        // Supernodal when the factor is dense enough for BLAS-3 to pay (flops / nnz(L) >= 100),
-        // simplicial otherwise: on thin meshes such as the Diamond (60 flops per entry) the
-        // supernodes are narrow and the simplicial code is faster (factor 5.7 against 7.8 ms,
-        // solve 0.15 against 0.24 ms); on the boxes (280+) the supernodal one is 4-11x faster
-        // (docs/solvers.md). CHOLMOD's default switch, 40, picks supernodal for both.
+        // Supernodal (BLAS-3 on the dense supernodes) unless the factor is very sparse (CHOLMOD's
+        // own switch: flops / nnz(L) < 40). With CHOLMOD's OpenMP regions run inline
+        // (CholmodOpenMP.h) the supernodal code is the faster one on the thin Diamond mesh too (60
+        // flops per entry: 2.4 against 5.7 ms) and 4-11x faster on the boxes (docs/solvers.md).
         common.supernodal = CHOLMOD_AUTO;
-        common.supernodal_switch = 100;
+        common.supernodal_switch = 40;
         common.final_ll = 1;
     }
     ~Impl() {
@@ -100,6 +122,8 @@ struct CholmodSolver::Impl {
             for (cholmod_dense** d : {&w.B, &w.X, &w.Y, &w.E}) cholmod_free_dense(d, &common);
         workspaces.clear();
     }
+    // Orders A's pattern, builds P A P^T's pattern and its symbolic factor L (see above).
+    void analyze(const SparseAssembler& A);
     void check(const char* what) const {
         if (common.status < CHOLMOD_OK)
             throw std::runtime_error(std::string("CholmodSolver: ") + what + " failed: " + statusName(common.status));
@@ -111,31 +135,99 @@ CholmodSolver::~CholmodSolver() = default;
 CholmodSolver::CholmodSolver(CholmodSolver&&) noexcept = default;
 CholmodSolver& CholmodSolver::operator=(CholmodSolver&&) noexcept = default;
 
+// The name of a CHOLMOD ordering.
+static std::string orderingNameOf(int ordering) {
+    switch (ordering) {
+        case CHOLMOD_NATURAL: return "natural";
+        case CHOLMOD_GIVEN: return "given";
+        case CHOLMOD_AMD: return "AMD";
+        case CHOLMOD_METIS: return "METIS";
+        case CHOLMOD_NESDIS: return "NESDIS";
+        case CHOLMOD_COLAMD: return "COLAMD";
+        case CHOLMOD_POSTORDERED: return "postordered";
+        default: return "unknown";
+    }
+}
+
+void CholmodSolver::Impl::analyze(const SparseAssembler& A) {
+    cholmod_free_factor(&L, &common);
+    freeWorkspace();
+    pattern.reset();
+    const SparseUpperView view = A.getUpperView();
+    n = A.size();
+
+    // 1. The fill-reducing ordering (CHOLMOD's choice, postordered) and the kind of factor.
+    cholmod_sparse upper = wrapUpper(view);
+    cholmod_factor* ordered = cholmod_analyze(&upper, &common);
+    if (!ordered) check("cholmod_analyze");
+    check("cholmod_analyze");
+    perm.assign(static_cast<const int*>(ordered->Perm), static_cast<const int*>(ordered->Perm) + n);
+    const bool supernodal = ordered->is_super;
+    orderingName = orderingNameOf(ordered->ordering);
+    cholmod_free_factor(&ordered, &common);
+
+    // 2. P A P^T in the triangle the factorization reads: entry (i, j) of A goes to
+    //    (pinv[i], pinv[j]), stored below the diagonal (supernodal) or above it (simplicial).
+    std::vector<int> pinv(n);
+    for (int k = 0; k < n; ++k) pinv[perm[k]] = k;
+    permutedStype = supernodal ? -1 : 1;
+    const int nonZeros = static_cast<int>(view.nonZeros());
+    std::vector<std::array<int, 3>> entries;  // (column, row, k)
+    entries.reserve(nonZeros);
+    for (int j = 0; j < n; ++j)
+        for (int k = view.outerIndexPtr()[j]; k < view.outerIndexPtr()[j + 1]; ++k) {
+            const int a = pinv[view.innerIndexPtr()[k]], b = pinv[j];
+            const int low = std::min(a, b), high = std::max(a, b);
+            entries.push_back(supernodal ? std::array<int, 3>{low, high, k} : std::array<int, 3>{high, low, k});
+        }
+    std::sort(entries.begin(), entries.end());
+    permutedStarts.assign(n + 1, 0);
+    permutedRows.resize(nonZeros);
+    permutedValues.assign(nonZeros, 0.0);
+    slotOf.resize(nonZeros);
+    for (int t = 0; t < nonZeros; ++t) {
+        ++permutedStarts[entries[t][0] + 1];
+        permutedRows[t] = entries[t][1];
+        slotOf[entries[t][2]] = t;
+    }
+    for (int j = 0; j < n; ++j) permutedStarts[j + 1] += permutedStarts[j];
+    fixedFactorRows.clear();
+    for (int d : A.getFixedDofs()) fixedFactorRows.push_back(pinv[d]);
+
+    // 3. Its symbolic factor in its own order (natural, no second postorder: the first one holds).
+    const int savedMethods = common.nmethods, savedOrdering = common.method[0].ordering;
+    const int savedPostorder = common.postorder, savedSupernodal = common.supernodal;
+    common.nmethods = 1;
+    common.method[0].ordering = CHOLMOD_NATURAL;
+    common.postorder = 0;
+    common.supernodal = supernodal ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
+    cholmod_sparse permuted = wrapTriangle(n, nonZeros, permutedStarts.data(), permutedRows.data(), permutedValues.data(), permutedStype);
+    L = cholmod_analyze(&permuted, &common);
+    common.nmethods = savedMethods;
+    common.method[0].ordering = savedOrdering;
+    common.postorder = savedPostorder;
+    common.supernodal = savedSupernodal;
+    if (!L) check("cholmod_analyze");
+    check("cholmod_analyze");
+    pattern = A.getPatternHandle();
+    ++analyses;
+}
+
 void CholmodSolver::factorize(const SparseAssembler& A) {
     Impl& s = *impl_;
-    const SparseUpperView view = A.getUpperView();
-    cholmod_sparse As = wrapUpper(view);
     s.factored = false;
-
     // Symbolic analysis only for a pattern this solver has not analyzed.
-    if (s.pattern != A.getPatternHandle()) {
-        cholmod_free_factor(&s.L, &s.common);
-        s.freeWorkspace();
-        s.pattern.reset();
-        s.L = cholmod_analyze(&As, &s.common);
-        if (!s.L) s.check("cholmod_analyze");
-        s.check("cholmod_analyze");
-        s.pattern = A.getPatternHandle();
-        s.fixedDofs = A.getFixedDofs();
-        s.n = A.size();
-        ++s.analyses;
-    }
+    if (s.pattern != A.getPatternHandle()) s.analyze(A);
 
-    // Numeric factorization; a failing pivot leaves L->minor < n.
-    cholmod_factorize(&As, s.L, &s.common);
+    // A's values into P A P^T, then the numeric factorization; a failing pivot leaves L->minor < n.
+    const double* values = A.getUpperView().valuePtr();
+    for (size_t k = 0; k < s.slotOf.size(); ++k) s.permutedValues[s.slotOf[k]] = values[k];
+    cholmod_sparse permuted = wrapTriangle(s.n, static_cast<int>(s.slotOf.size()), s.permutedStarts.data(),
+                                           s.permutedRows.data(), s.permutedValues.data(), s.permutedStype);
+    cholmod_factorize(&permuted, s.L, &s.common);
     if (s.common.status == CHOLMOD_NOT_POSDEF || s.L->minor < s.L->n) {
         const int column = static_cast<int>(s.L->minor);
-        const int dof = column < s.n ? static_cast<const int*>(s.L->Perm)[column] : column;
+        const int dof = column < s.n ? s.perm[column] : column;
         throw NotPositiveDefiniteError(
             dof, column,
             "CholmodSolver: matrix not positive definite: pivot of column " + std::to_string(dof) + " (node " +
@@ -156,21 +248,24 @@ void CholmodSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& B, Eigen::Ref
     const int m = static_cast<int>(B.cols());
     if (m == 0) return;
 
-    // Copy B into CHOLMOD's dense workspace, with zeros on the fixed DOFs (so that X = 0 there).
+    // P B into CHOLMOD's dense workspace, with zeros on the fixed DOFs (so that X = 0 there).
     Impl::Workspace& w = s.workspaces[m];
     if (!w.B) {
         w.B = cholmod_allocate_dense(s.n, m, s.n, CHOLMOD_REAL, &s.common);
         if (!w.B) s.check("cholmod_allocate_dense");
     }
     Eigen::Map<Eigen::MatrixXd> Bc(static_cast<double*>(w.B->x), s.n, m);
-    Bc = B;
-    for (int d : s.fixedDofs) Bc.row(d).setZero();
+    for (int j = 0; j < m; ++j)
+        for (int k = 0; k < s.n; ++k) Bc(k, j) = B(s.perm[k], j);
+    for (int k : s.fixedFactorRows) Bc.row(k).setZero();
 
-    // One pass over the factor for all m columns.
+    // One pass over the factor for all m columns, then X = P^T (P A P^T)^-1 P B.
     if (!cholmod_solve2(CHOLMOD_A, s.L, w.B, nullptr, &w.X, nullptr, &w.Y, &w.E, &s.common)) s.check("cholmod_solve2");
     s.check("cholmod_solve2");
-    X = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>(static_cast<const double*>(w.X->x), s.n, m,
-                                                                  Eigen::OuterStride<>(static_cast<int>(w.X->d)));
+    const Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>> Xc(static_cast<const double*>(w.X->x), s.n, m,
+                                                                         Eigen::OuterStride<>(static_cast<int>(w.X->d)));
+    for (int j = 0; j < m; ++j)
+        for (int k = 0; k < s.n; ++k) X(s.perm[k], j) = Xc(k, j);
 }
 
 Eigen::MatrixXd CholmodSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& B) {
@@ -190,19 +285,7 @@ std::string CholmodSolver::getFactorKind() const {
     return impl_->L->is_super ? "supernodal" : "simplicial";
 }
 
-std::string CholmodSolver::getOrderingName() const {
-    if (!impl_->L) return "none";
-    switch (impl_->L->ordering) {
-        case CHOLMOD_NATURAL: return "natural";
-        case CHOLMOD_GIVEN: return "given";
-        case CHOLMOD_AMD: return "AMD";
-        case CHOLMOD_METIS: return "METIS";
-        case CHOLMOD_NESDIS: return "NESDIS";
-        case CHOLMOD_COLAMD: return "COLAMD";
-        case CHOLMOD_POSTORDERED: return "postordered";
-        default: return "unknown";
-    }
-}
+std::string CholmodSolver::getOrderingName() const { return impl_->orderingName; }
 
 bool setBlasThreads(int threads) {
     // Looked up at run time: present only when the BLAS loaded with CHOLMOD is OpenBLAS.

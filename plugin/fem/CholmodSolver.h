@@ -1,8 +1,9 @@
 #pragma once
 // Sparse Cholesky solver of the numerics layer ("SparseLDLSolver" in scenes): A = L L^T with
-// CHOLMOD, supernodal (BLAS-3 on dense supernodes, OpenBLAS on Debian) when the factor is dense
-// enough (flops / nnz(L) >= 100), simplicial otherwise; ordering chosen by CHOLMOD (AMD, and
-// METIS when AMD's fill is poor).
+// CHOLMOD, supernodal (BLAS-3 on dense supernodes, OpenBLAS on Debian) unless the factor is very
+// sparse (flops / nnz(L) < 40: simplicial); ordering chosen by CHOLMOD (AMD, and METIS when AMD's
+// fill is poor). CHOLMOD's OpenMP regions run on the calling thread (CholmodOpenMP.h), and it is
+// handed P A P^T already permuted, so that a factorization copies A's values and nothing else.
 //
 // A is the symmetric positive definite matrix held by a SparseAssembler (upper triangle, CSC).
 //   factorize(A): symbolic analysis (ordering + supernodes) when A's pattern differs from the

@@ -1,6 +1,8 @@
 // CholmodSolver: residuals and agreement with Eigen::SimplicialLDLT (an independent second
 // method), refactorization in a fixed pattern, fixed DOFs, the not-positive-definite error, and
-// independence of several solvers in one process.
+// independence of several solvers in one process; CHOLMOD's OpenMP regions run inline, others
+// do not (CholmodOpenMP.h).
+#include "fem/CholmodOpenMP.h"
 #include "fem/CholmodSolver.h"
 #include "test_sparse_helpers.h"
 
@@ -162,6 +164,57 @@ TEST(CholmodSolver, TwoSolversDoNotInterfere) {
     t2.join();
     EXPECT_LT(worst1, 1e-14);
     EXPECT_LT(worst2, 1e-14);
+}
+
+// Both kinds of factor (CHOLMOD picks by flops per factor entry), each handed P A P^T in its own
+// triangle: solutions against Eigen's SimplicialLDLT, and a failing pivot named in A's numbering.
+TEST(CholmodSolver, SupernodalAndSimplicialFactorsAgreeWithEigen) {
+    for (const auto& [size, kind] : {std::pair{2, "simplicial"}, std::pair{9, "supernodal"}}) {
+        SpdCase c(size, size, size, 20 + size);
+        CholmodSolver solver;
+        solver.factorize(c.A);
+        ASSERT_EQ(solver.getFactorKind(), kind) << size << "^3 cells";
+        Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> reference(fullMatrix(c.A));
+        ASSERT_EQ(reference.info(), Eigen::Success);
+        const Eigen::MatrixXd B = freeRhs(c.A, 5, 800);
+        const Eigen::MatrixXd X = solver.solve(B);
+        EXPECT_LT(relativeResidual(c.A, X, B), 1e-12) << kind;
+        EXPECT_LT((X - reference.solve(B)).norm() / X.norm(), 1e-10) << kind;
+        for (int d : c.fixed) EXPECT_EQ(X.row(d).norm(), 0.0) << kind << ", DOF " << d;
+
+        const int bad = c.A.size() - 2;  // a node at x = max
+        ASSERT_FALSE(c.A.isFixed(bad));
+        Eigen::VectorXd d = Eigen::VectorXd::Zero(c.A.size());
+        d[bad] = -1e9;
+        c.A.addDiagonal(d);
+        try {
+            solver.factorize(c.A);
+            ADD_FAILURE() << kind << ": expected NotPositiveDefiniteError";
+        } catch (const NotPositiveDefiniteError& e) {
+            EXPECT_EQ(e.getDof(), bad) << kind << ": " << e.what();
+        }
+    }
+}
+
+extern "C" void GOMP_parallel(void (*fn)(void*), void* data, unsigned numThreads, unsigned flags);
+extern "C" int omp_get_level();
+
+// CHOLMOD's supernodal factorization opens parallel regions; they run inline (no libgomp team:
+// counted here). A region opened by anyone else still runs in a libgomp team (nesting level 1).
+TEST(CholmodOpenMP, CholmodRegionsRunInlineOthersInLibgomp) {
+    ASSERT_TRUE(cholmodRegionsRunInline());
+    SpdCase c(9, 9, 9, 30);
+    CholmodSolver solver;
+    const long before = getInlineParallelRegionCount();
+    solver.factorize(c.A);
+    ASSERT_EQ(solver.getFactorKind(), "supernodal");
+    EXPECT_GT(getInlineParallelRegionCount(), before);
+
+    int level = -1;
+    const long beforeOwn = getInlineParallelRegionCount();
+    GOMP_parallel([](void* data) { *static_cast<int*>(data) = omp_get_level(); }, &level, 1, 0);
+    EXPECT_EQ(level, 1);
+    EXPECT_EQ(getInlineParallelRegionCount(), beforeOwn);
 }
 
 TEST(CholmodSolver, SetBlasThreadsFindsOpenBlas) {
