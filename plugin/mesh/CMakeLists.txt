@@ -9,6 +9,8 @@ soro_numerics_library(soro_mesh
   VtkLegacyReader.cpp
   VtkXmlReader.cpp
   SurfaceReader.cpp
+  PlyReader.cpp
+  ObjReader.cpp
   MeshReader.cpp
   ConvexHull.cpp
 )

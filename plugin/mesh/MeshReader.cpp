@@ -3,6 +3,8 @@
 #include "mesh/Cursor.h"
 #include "mesh/GmshReader.h"
 #include "mesh/MeshBuilder.h"
+#include "mesh/ObjReader.h"
+#include "mesh/PlyReader.h"
 #include "mesh/SurfaceReader.h"
 #include "mesh/VtkLegacyReader.h"
 #include "mesh/VtkXmlReader.h"
@@ -105,9 +107,9 @@ VolumeMesh readMeshContent(std::string_view content, const std::string& path) {
     case Format::Stl:
         return detail::readSurface(content, path, "stl");
     case Format::Ply:
-        return detail::readSurface(content, path, "ply");
+        return detail::readPly(content, path);
     case Format::Obj:
-        return detail::readSurface(content, path, "obj");
+        return detail::readObj(content, path);
     case Format::Unknown:
         break;
     }

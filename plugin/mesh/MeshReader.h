@@ -5,7 +5,8 @@
 // never from its extension (the SoftRobots Diamond mesh is a VTK XML file named diamond.vtk):
 //   Gmsh .msh 2.2 and 4.1 (ASCII and binary), VTK legacy (ASCII and BINARY; UNSTRUCTURED_GRID and
 //   POLYDATA), VTK XML UnstructuredGrid .vtu (ascii, base64, zlib-compressed, appended), and the
-//   surface formats STL, OBJ and PLY (through assimp). See docs/meshes.md.
+//   surface formats STL (through assimp), OBJ and PLY (ASCII and binary; soro's own readers).
+//   See docs/meshes.md.
 // Tetrahedra (4 nodes) and triangles (3 nodes) are kept; every other cell is dropped and counted.
 // Every error is a MeshError whose message starts with "<path>: " or "<path>:<line>: ".
 #include <Eigen/Core>

@@ -30,5 +30,8 @@ fork=()
 [ -n "${SORO_FUZZ_FORK:-}" ] && fork=(-fork="$SORO_FUZZ_FORK")
 "$fuzzer" "${fork[@]}" -runs="$runs" -timeout=1 -rss_limit_mb=2048 "${dict[@]}" \
   -artifact_prefix="$dir/artifacts/$target-" -print_final_stats=1 "$dir/corpus/$target" "$dir/seeds/$target" \
-  2>&1 | tee "$dir/campaign-$target.log" | grep -aE "^#[0-9]+\s+(DONE|INITED)|stat::|ERROR|SUMMARY|Test unit written|==[0-9]+=="
-echo "campaign $target: $(( $(date +%s) - start )) s, log in $dir/campaign-$target.log"
+  > "$dir/campaign-$target.log" 2>&1 || status=$?
+grep -aE "^#[0-9]+\s+(DONE|INITED)|stat::|INFO: fuzzed for|ERROR|SUMMARY|Test unit written|==[0-9]+==" "$dir/campaign-$target.log" || true
+[ ${#fork[@]} -eq 0 ] || grep -aE "^#[0-9]+: cov" "$dir/campaign-$target.log" | tail -1  # fork mode's last figures
+echo "campaign $target: $(( $(date +%s) - start )) s, exit status ${status:-0}, log in $dir/campaign-$target.log"
+exit "${status:-0}"

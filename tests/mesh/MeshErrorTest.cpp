@@ -121,9 +121,9 @@ TEST(MeshErrors, VtuDamagedData) {
     EXPECT_TRUE(hasSubstr(readError(broken), "XML error"));
 }
 
-TEST(MeshErrors, PlyHeaderIsCheckedBeforeAssimp) {
-    // A header assimp 5.2 spins on for minutes (found by fuzz_surface), counts the file cannot
-    // hold, unknown types: each a MeshError at its header line, before assimp is called.
+TEST(MeshErrors, PlyHeaderAndBodyAreChecked) {
+    // A header assimp 5.2 spun on for minutes (found by fuzz_surface), counts the file cannot
+    // hold, unknown types: each a MeshError at its header line.
     const std::string head = "ply\nformat ascii 1.0\nelement vertex 8\n";
     const std::string spin = tempFile("spin.ply", head + "p(operty float x\nproperty float y\nend_header\n");
     EXPECT_EQ(readError(spin), spin + ":4: unknown PLY header statement 'p(operty'");
@@ -134,6 +134,44 @@ TEST(MeshErrors, PlyHeaderIsCheckedBeforeAssimp) {
     EXPECT_EQ(readError(many), many + ":6: the file announces 100000000 a PLY element but only 4 bytes remain (truncated file?)");
     const std::string open = tempFile("open.ply", head + "property float x\n");
     EXPECT_EQ(readError(open), open + ":5: PLY header without end_header");
+    // The body is read as the header declares it (assimp asked for 5-20 GB or spun on these).
+    const std::string xyz = "property float x\nproperty float y\nproperty float z\n";
+    const std::string noX = tempFile("nox.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float 8\nproperty float y\n"
+                                                "property float z\nend_header\n0 0 0\n");
+    EXPECT_EQ(readError(noX), noX + ":3: PLY element 'vertex' has no property 'x'");
+    const std::string longList = tempFile("list.ply", "ply\nformat ascii 1.0\nelement vertex 3\n" + xyz +
+                                                      "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                                                      "0 0 0\n1 0 0\n0 1 0\n32222222 0 1 2\n");
+    EXPECT_EQ(readError(longList), longList + ":13: the file announces 32222222 PLY list entries but only 7 bytes remain (truncated file?)");
+    const std::string word = tempFile("word.ply", "ply\nformat ascii 1.0\nelement vertex 2\n" + xyz + "end_header\n0 0 0\n0 05.2.0 5\n");
+    EXPECT_EQ(readError(word), word + ":9: expected a number in a PLY value, got '05.2.0'");
+    const std::string noFaces = tempFile("noface.ply", "ply\nformat ascii 1.0\nelement vertex 1\n" + xyz +
+                                                       "element face 0\nproperty list uchar int vertex\nend_header\n0 0 0\n");
+    EXPECT_EQ(readError(noFaces), noFaces + ":7: PLY element 'face' has no list property 'vertex_indices'");
+    const std::string floatCount = tempFile("float.ply", "ply\nformat ascii 1.0\nelement face 0\nproperty list float int vertex_indices\nend_header\n");
+    EXPECT_EQ(readError(floatCount), floatCount + ":4: a PLY list count must have an integer type, not 'float'");
+    const std::string badIndex = tempFile("index.ply", "ply\nformat ascii 1.0\nelement vertex 3\n" + xyz +
+                                                       "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                                                       "0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
+    EXPECT_TRUE(hasSubstr(readError(badIndex), "refers to node 7, but the mesh has 3 points")) << readError(badIndex);
+}
+
+TEST(MeshErrors, ObjStatementsAreChecked) {
+    // (the format sniffer already refuses an unknown statement among the first 64)
+    std::string vertices;
+    for (int i = 0; i < 70; ++i) vertices += "v " + std::to_string(i) + " 0 0\n";
+    const std::string typo = tempFile("typo.obj", vertices + "fa 1 2 3\n");
+    EXPECT_EQ(readError(typo), typo + ":71: unknown OBJ statement 'fa'");
+    const std::string ahead = tempFile("ahead.obj", "v 0 0 0\nv 1 0 0\nf 1 2 3\nv 0 1 0\n");
+    EXPECT_EQ(readError(ahead), ahead + ":3: OBJ 'f' refers to vertex 3, but 2 vertices are defined before it");
+    const std::string behind = tempFile("behind.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -4\n");
+    EXPECT_EQ(readError(behind), behind + ":4: OBJ 'f' refers to vertex -4, but 3 vertices are defined before it");
+    const std::string zero = tempFile("zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n");
+    EXPECT_EQ(readError(zero), zero + ":4: expected a vertex index (1-based, or negative from the last vertex) in an OBJ 'f' statement, got '0'");
+    const std::string word = tempFile("word.obj", "v 0 0 0\nv 1 zero 0\n");
+    EXPECT_EQ(readError(word), word + ":2: expected a number in an OBJ vertex coordinate, got 'zero'");
+    const std::string empty = tempFile("empty.obj", "v 0 0 0\nf\n");
+    EXPECT_EQ(readError(empty), empty + ":2: an OBJ 'f' statement without vertices");
 }
 
 TEST(MeshErrors, FuzzingFindingsReadOrFailCleanly) {

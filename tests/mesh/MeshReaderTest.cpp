@@ -84,6 +84,22 @@ TEST_P(VolumeFormats, ReadTheTestMesh) {
     EXPECT_EQ(mesh.droppedSummary, "1 line, 1 hexahedron");
 }
 
+// Every form of OBJ vertex reference (i, i/t, i/t/n, i//n, negative from the last vertex), the
+// statements read past (vt, vn, o, g, s, usemtl, comments), a colour after x y z, a line and a
+// point dropped and counted.
+TEST(ObjReader, ReferencesInEveryFormAndStatementsReadPast) {
+    const std::string text =
+        "# a square and a triangle\nmtllib m.mtl\no square\nv 0 0 0 1 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+        "vt 0 0\nvn 0 0 1\ng top\ns 1\nusemtl red\nf 1/1/1 2//1 3/1 4\nv 5 5 5\nf -1 -3 -2\nl 1 2\np 3\n";
+    const VolumeMesh mesh = readMesh(tempFile("forms.obj", text));
+    EXPECT_EQ(mesh.format, "obj");
+    ASSERT_EQ(mesh.points.size(), 5u);
+    EXPECT_EQ(mesh.points[4], Eigen::Vector3d(5, 5, 5));
+    const std::vector<std::array<int, 3>> triangles{{0, 1, 2}, {0, 2, 3}, {4, 2, 3}};
+    EXPECT_EQ(mesh.triangles, triangles);
+    EXPECT_EQ(mesh.droppedSummary, "1 line, 1 point");
+}
+
 INSTANTIATE_TEST_SUITE_P(AllVariants, VolumeFormats, ::testing::ValuesIn(volumeVariants),
                          [](const auto& info) { return info.param.name; });
 
@@ -92,6 +108,8 @@ const std::vector<Variant> surfaceVariants = {
     {"stl_binary", "stl", stlBinary},
     {"obj", "obj", obj},
     {"ply", "ply", ply},
+    {"ply_binary_little_endian", "ply", [](const TestMesh& m) { return plyBinary(m, false); }},
+    {"ply_binary_big_endian", "ply", [](const TestMesh& m) { return plyBinary(m, true); }},
 };
 
 class SurfaceFormats : public ::testing::TestWithParam<Variant> {};

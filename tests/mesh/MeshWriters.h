@@ -3,6 +3,7 @@
 // They share nothing with the readers: their own byte packing, base64 encoder and zlib calls.
 #include <zlib.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <cstring>
@@ -374,6 +375,33 @@ inline std::string obj(const TestMesh& m) {
         s << "f " << tris[i][0] + 1 << " " << tris[i][1] + 1 << " " << tris[i][2] + 1 << " " << tris[i + 1][2] + 1
           << "\n";
     return s.str();
+}
+
+// Binary PLY of the box surface, little- or big-endian, with double coordinates, an extra
+// per-vertex property and an extra element, which the reader must read past.
+inline std::string plyBinary(const TestMesh& m, bool bigEndian) {
+    std::string s = std::string("ply\nformat ") + (bigEndian ? "binary_big_endian" : "binary_little_endian") +
+                    " 1.0\ncomment written by MeshWriters.h\nelement vertex " + std::to_string(m.points.size()) +
+                    "\nproperty double x\nproperty double y\nproperty double z\nproperty uchar red\nelement face " +
+                    std::to_string(boxSurface().size()) + "\nproperty list uchar int vertex_indices\nelement edge 1\n"
+                    "property int vertex1\nproperty int vertex2\nend_header\n";
+    auto put = [&](auto value) {
+        char bytes[sizeof(value)];
+        std::memcpy(bytes, &value, sizeof(value));
+        if (bigEndian) std::reverse(bytes, bytes + sizeof(value));  // the test host is little-endian
+        s.append(bytes, sizeof(value));
+    };
+    for (const auto& p : m.points) {
+        for (int k = 0; k < 3; ++k) put(static_cast<double>(p[k]));
+        put(static_cast<std::uint8_t>(200));
+    }
+    for (const auto& t : boxSurface()) {
+        put(static_cast<std::uint8_t>(3));
+        for (int k = 0; k < 3; ++k) put(static_cast<std::int32_t>(t[k]));
+    }
+    put(std::int32_t{0});
+    put(std::int32_t{1});
+    return s;
 }
 
 inline std::string ply(const TestMesh& m) {
