@@ -47,7 +47,7 @@ set(fuzz_dictionary_sweep ${CMAKE_CURRENT_SOURCE_DIR}/dict/sweep.dict)
 set(fuzz_runs_gmsh 300000)
 set(fuzz_runs_vtk_legacy 600000)
 set(fuzz_runs_vtk_xml 450000)
-set(fuzz_runs_surface 6000)
+set(fuzz_runs_surface 200000)
 set(fuzz_runs_scene 30000)
 set(fuzz_runs_sweep 200000)
 
