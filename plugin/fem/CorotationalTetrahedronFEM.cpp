@@ -283,7 +283,10 @@ Mat3 inverseSymmetric(const Mat3& A) {
 // p < a-1), and the 3x3 blocks are rotated by Q: K_ab = V0 Q (sum_qp k_a(q) A_qp k_b(p)) Q^T.
 // Fh^-1 only cancels analytically: returns false (Ke untouched) when a diagonal stretch of Fh is
 // below 1e-3 (a nearly flat or collapsing element), where the caller uses the AD tangent instead.
-bool largeStiffness(const TetRest& r, const Mat3& Q0, const Lame& m, const Mat3& F, Mat12& Ke) {
+// With `P`, also the first Piola stress of largeFirstPiola from the same quantities:
+//   R sigma = Q sh Q0^T (sigma(H) = Q0 sh Q0^T with H = Q0 (Fh - I) Q0^T), N = Q^T F sigma Q0 = Fh sh,
+//   P = Q (sh Q0^T + Z U2^-T [d1 d2]^T).
+bool largeStiffness(const TetRest& r, const Mat3& Q0, const Lame& m, const Mat3& F, Mat12& Ke, Mat3* P = nullptr) {
     const Vec3 e1 = F * r.Dm.col(0), e2 = F * r.Dm.col(1), e3 = F * r.Dm.col(2);
     const Mat3 Q = edgeFrame<double>(e1, e2);
     Mat3 Fhm = Q.transpose() * F * Q0;
@@ -361,6 +364,22 @@ bool largeStiffness(const TetRest& r, const Mat3& Q0, const Lame& m, const Mat3&
     SORO_UNROLL
     for (int i = 0; i < 3; ++i) U(i, 2) = Q.col(i).dot(e3);
     const Mat3 Ui = inverseUpperTriangular(U);
+    if (P) {
+        // Z U2^-T [d1 d2]^T, Z the strictly lower part of N - N^T (first two columns)
+        const double z10 = N[1][0] - N[0][1], z20 = N[2][0] - N[0][2], z21 = N[2][1] - N[1][2];
+        const double u00 = 1.0 / U(0, 0), u10 = -U(0, 1) / (U(0, 0) * U(1, 1)), u11 = 1.0 / U(1, 1);
+        Mat3 inner;  // sh Q0^T + Z U2^-T D2^T
+        SORO_UNROLL
+        for (int i = 0; i < 3; ++i) {
+            // row i of Z U2^-T: (Z(i,0) u00 + Z(i,1) u10, Z(i,1) u11)
+            const double zi0 = i == 1 ? z10 : i == 2 ? z20 : 0.0, zi1 = i == 2 ? z21 : 0.0;
+            const double w0 = zi0 * u00 + zi1 * u10, w1 = zi1 * u11;
+            SORO_UNROLL
+            for (int j = 0; j < 3; ++j)
+                inner(i, j) = sh[i][0] * Q0(j, 0) + sh[i][1] * Q0(j, 1) + sh[i][2] * Q0(j, 2) + w0 * r.Dm(j, 0) + w1 * r.Dm(j, 1);
+        }
+        *P = Q * inner;
+    }
     // C[b][i+3q][j] = V0 sum_{p >= b} A(i+3q, j+3p) k_b(p)   (b = a-1 = 0..2 here)
     double C[3][9][3];
     SORO_UNROLL
@@ -531,6 +550,11 @@ void CorotationalTetrahedronFEM::calcElementStiffnessMatrix(int e, const Mat3& F
         N = 0.5 * (N + N.transpose());
         polarStiffness<true>(r, m, p.R, N, Ke);
     }
+}
+
+void CorotationalTetrahedronFEM::calcElementForceAndStiffness(int e, const Mat3& F, Mat3& P, Mat12& Ke) const {
+    if (useEdgeFrame(e, F) && largeStiffness(getElements().getRest(e), restFrame_[e], lame_[e], F, Ke, &P)) return;
+    TetForceField::calcElementForceAndStiffness(e, F, P, Ke);
 }
 
 double CorotationalTetrahedronFEM::calcElementVonMises(int e, const Mat3& F) const {

@@ -73,6 +73,9 @@ protected:
     // K_e in closed form (Polar: structured R K0 R^T plus the rotation terms; Large: the tangent of
     // the edge frame in the element's frames), equal to contracting calcTangent.
     void calcElementStiffnessMatrix(int e, const Mat3& F, Mat12& Ke) const override;
+    // Large: P from the quantities of the stiffness (P = Q (sh Q0^T + Z U2^-T [d1 d2]^T), sh the
+    // corotated stress in the element frames); otherwise the default.
+    void calcElementForceAndStiffness(int e, const Mat3& F, Mat3& P, Mat12& Ke) const override;
 
 private:
     bool useEdgeFrame(int e, const Mat3& F) const;  // Large and not degenerate

@@ -37,6 +37,14 @@ public:
     virtual void addForce(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> f) const = 0;
     // K += d2W/dx2 (symmetric), in mN/mm, one 12x12 block per element.
     virtual void addStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, ElementMatrixSink& K) const = 0;
+    // f += -dW/dx and K += d2W/dx2 at the same x in one pass over the elements (an implicit step
+    // needs both: fields share their per-element work, e.g. the corotational rotation). Default:
+    // addForce then addStiffness.
+    virtual void addForceAndStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> f,
+                                      ElementMatrixSink& K) const {
+        addForce(x, f);
+        addStiffness(x, K);
+    }
     // A positive semi-definite approximation of K, for Newton iterations where the exact tangent
     // is indefinite (corotational elements under strong compression). Default: the exact K.
     virtual void addPositiveStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, ElementMatrixSink& K) const {

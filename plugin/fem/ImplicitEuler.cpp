@@ -40,11 +40,18 @@ void ImplicitEuler::addMassAndDamping(double h) {
     else A_.addDiagonal(model_.lumpedMass, massFactor);
 }
 
+void ImplicitEuler::calcInternalForce(const Eigen::VectorXd& x, Eigen::VectorXd& f) const {
+    if (factoredAt_.size() == x.size() && factoredAt_ == x) f = forceAtFactor_;
+    else model_.calcInternalForce(x, f);
+}
+
 void ImplicitEuler::factorAt(const Eigen::VectorXd& x, double h) {
+    factoredAt_.resize(0);
     try {
-        model_.assembleStiffness(x, 1.0, A_);
+        model_.assembleStiffnessAndForce(x, A_, forceAtFactor_);
         addMassAndDamping(h);
         solver_.factorize(A_);
+        factoredAt_ = x;
     } catch (const NotPositiveDefiniteError& e) {
         throw NewtonError(std::string("the implicit Euler system matrix is not positive definite (") + e.what() + ")", {});
     } catch (const InvertedElementError& e) {
@@ -57,7 +64,7 @@ void ImplicitEuler::stepWithHeldFactor(Eigen::VectorXd& x, Eigen::VectorXd& v, c
     if (!solver_.isFactored()) throw std::logic_error("ImplicitEuler::stepWithHeldFactor: nothing factored yet");
     Eigen::VectorXd R = externalForce, f;
     try {
-        model_.calcInternalForce(x, f);
+        calcInternalForce(x, f);
     } catch (const InvertedElementError& e) {
         throw NewtonError(std::string("implicit Euler: ") + e.what(), {});
     }
@@ -80,8 +87,7 @@ void ImplicitEuler::step(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::Ve
     try {
         for (int iteration = 1; iteration <= settings_.newtonIterations; ++iteration) {
             // R(x) = f_ext + f_int(x) - beta K (x - x_n)/h - M ((1/h^2 + alpha/h)(x - x_n) - v_n/h)
-            model_.calcInternalForce(xNew, f);
-            model_.assembleStiffness(xNew, 1.0, A_);
+            model_.assembleStiffnessAndForce(xNew, A_, f);
             Eigen::VectorXd u = xNew - x;
             Eigen::VectorXd Ku = A_.getUpperView().selfadjointView<Eigen::Upper>() * u;
             R = fext + f - (beta / h) * Ku - applyMass(massFactor * u - v / h);

@@ -36,6 +36,7 @@ public:
     // 1/2 v.M v + W(x) - f_ext.x
     double calcTotalEnergy(const Eigen::VectorXd& x, const Eigen::VectorXd& v, const Eigen::VectorXd& externalForce) const;
     // Factor A = (1/h^2 + alpha/h) M + (1 + beta/h) K(x) (for compliance at a given configuration).
+    // f_int(x) is computed in the same pass over the elements and kept for a step from this x.
     void factorAt(const Eigen::VectorXd& x, double h);
     // One linearized step with the factor held now (factorAt or an earlier step), which may be of
     // A at an earlier configuration (factor reuse): x += dx, v = dx / h with
@@ -50,12 +51,15 @@ public:
 private:
     // A_ = (1/h^2 + alpha/h) M + (1 + beta/h) K, K already assembled in A_.
     void addMassAndDamping(double h);
+    // f_int(x): the one kept by factorAt when x is its configuration, computed otherwise.
+    void calcInternalForce(const Eigen::VectorXd& x, Eigen::VectorXd& f) const;
 
     const SoftBodyModel& model_;
     ImplicitEulerSettings settings_;
     SparseAssembler A_;
     std::unique_ptr<SparseAssembler> consistentMass_;  // when the mass is consistent
     CholmodSolver solver_;
+    Eigen::VectorXd factoredAt_, forceAtFactor_;  // x of the last factorAt and f_int(x) there
 };
 
 }  // namespace soro::fem

@@ -28,6 +28,16 @@ void SoftBodyModel::assembleStiffness(const Eigen::VectorXd& x, double kScale, S
     if (kScale != 1.0) A.scale(kScale);
 }
 
+void SoftBodyModel::assembleStiffnessAndForce(const Eigen::VectorXd& x, SparseAssembler& A, Eigen::VectorXd& f) const {
+    A.setZero();
+    f.setZero(size());
+    for (const ForceField* ff : forceFields) ff->addForceAndStiffness(x, f, A);
+    if (restSpringStiffness.size()) {
+        A.addDiagonal(restSpringStiffness);
+        f.array() -= restSpringStiffness.array() * (x - restPositions).array();
+    }
+}
+
 SparseAssembler SoftBodyModel::makeAssembler() const { return SparseAssembler(nodeCount, tetrahedra, fixedDofs); }
 
 void SoftBodyModel::zeroFixed(Eigen::VectorXd& v) const {

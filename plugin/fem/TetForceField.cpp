@@ -29,6 +29,25 @@ void TetForceField::addStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, Ele
     }
 }
 
+void TetForceField::addForceAndStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> f,
+                                         ElementMatrixSink& K) const {
+    elements_.checkSize(x.size(), "addForceAndStiffness: x");
+    elements_.checkSize(f.size(), "addForceAndStiffness: f");
+    // f_a -= V0 P g_a and K_e = V0 B^T (dP/dF) B, one F per element
+    Mat3 P;
+    Mat12 Ke;
+    for (int e = 0; e < elements_.getNumElements(); ++e) {
+        calcElementForceAndStiffness(e, elements_.calcDeformationGradient(x, e), P, Ke);
+        elements_.addElementForce(e, P, f);
+        K.addElementMatrix(elements_.getTet(e), Ke);
+    }
+}
+
+void TetForceField::calcElementForceAndStiffness(int e, const Mat3& F, Mat3& P, Mat12& Ke) const {
+    P = calcFirstPiola(e, F);
+    calcElementStiffnessMatrix(e, F, Ke);
+}
+
 void TetForceField::calcElementStiffnessMatrix(int e, const Mat3& F, Mat12& Ke) const {
     elements_.calcElementStiffness(e, calcTangent(e, F), Ke);
 }

@@ -42,6 +42,8 @@ public:
     double calcEnergy(const Eigen::Ref<const Eigen::VectorXd>& x) const override;
     void addForce(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> f) const override;
     void addStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, ElementMatrixSink& K) const override;
+    void addForceAndStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> f,
+                              ElementMatrixSink& K) const override;
 
     // Von Mises equivalent of the element Cauchy stress (kPa), one value per element (see each
     // model for which stress; +infinity for an element where the model is undefined).
@@ -58,6 +60,9 @@ protected:
     // to the sink). The default contracts calcTangent(e, F) (TetElements::calcElementStiffness);
     // a model may override it with a cheaper direct form of the same matrix.
     virtual void calcElementStiffnessMatrix(int e, const Mat3& F, Mat12& Ke) const;
+    // P and K_e of element e at F together (addForceAndStiffness). The default calls
+    // calcFirstPiola and calcElementStiffnessMatrix; a model may share their work.
+    virtual void calcElementForceAndStiffness(int e, const Mat3& F, Mat3& P, Mat12& Ke) const;
 
 private:
     TetElements elements_;

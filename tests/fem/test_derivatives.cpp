@@ -49,6 +49,26 @@ TEST_P(Derivatives, ForceIsMinusEnergyGradientAndStiffnessIsForceDerivative) {
     }
 }
 
+// addForceAndStiffness (one pass, shared per-element work) gives what addForce and addStiffness
+// give separately, to round-off, at moderate and at large strain.
+TEST_P(Derivatives, ForceAndStiffnessInOnePassEqualTheSeparatePasses) {
+    Fixture fx;
+    const NamedModel model = makeAllModels(fx.elements, fx.lame)[GetParam()];
+    SCOPED_TRACE(model.name);
+    const Eigen::VectorXd X = fx.elements.getRestVector();
+    std::mt19937 rng(4321 + GetParam());
+    for (double amplitude : {0.05, 0.15}) {
+        const Eigen::VectorXd x = randomDeformedState(X, amplitude, rng);
+        Eigen::VectorXd f = Eigen::VectorXd::Zero(x.size());
+        DenseSink K(x.size());
+        model.ff->addForceAndStiffness(x, f, K);
+        const Eigen::VectorXd fSeparate = calcForce(*model.ff, x);
+        const Eigen::MatrixXd KSeparate = calcStiffness(*model.ff, x);
+        EXPECT_LE((f - fSeparate).norm(), 1e-12 * fSeparate.norm()) << "amplitude " << amplitude;
+        EXPECT_LE((K.K - KSeparate).norm(), 1e-12 * KSeparate.norm()) << "amplitude " << amplitude;
+    }
+}
+
 std::string modelName(const ::testing::TestParamInfo<int>& info) {
     static const char* names[] = {"Linear", "CorotationalLarge", "CorotationalPolar", "NeoHookean",
                                   "StVenantKirchhoff"};
