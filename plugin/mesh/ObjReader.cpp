@@ -37,13 +37,21 @@ VolumeMesh readObj(std::string_view content, const std::string& path) {
         if (word == "v") {
             Eigen::Vector3d p;
             for (int c = 0; c < 3; ++c) p[c] = line.real("an OBJ vertex coordinate");
-            // then the weight w, or (a common extension) a colour r g b: numbers, not used
-            while (line.skipSpace()) line.real("an OBJ vertex value after x y z");
+            // then the weight w, or (a common extension) a colour r g b: numbers, not used; a
+            // comment may end the line
+            while (line.skipSpace()) {
+                const std::string_view extra = line.token("an OBJ vertex value");
+                double value = 0;
+                if (extra[0] == '#') break;
+                if (!parseReal(extra, value))
+                    line.fail("expected a number after the OBJ vertex coordinates, got '" + std::string(extra) + "'");
+            }
             mesh.points.push_back(p);
         } else if (word == "f" || word == "l" || word == "p") {
             polygon.clear();
             while (line.skipSpace()) {
                 const std::string_view reference = line.token("an OBJ vertex reference");
+                if (reference[0] == '#') break;  // a comment ends the line
                 // i, i/t, i/t/n or i//n: the vertex index is the part before the first '/'
                 long long index = 0;
                 if (!parseInteger(reference.substr(0, reference.find('/')), index) || index == 0)

@@ -85,12 +85,12 @@ TEST_P(VolumeFormats, ReadTheTestMesh) {
 }
 
 // Every form of OBJ vertex reference (i, i/t, i/t/n, i//n, negative from the last vertex), the
-// statements read past (vt, vn, o, g, s, usemtl, comments), a colour after x y z, a line and a
-// point dropped and counted.
+// statements read past (vt, vn, o, g, s, usemtl, comments, also at a line's end), a colour after
+// x y z, a line and a point dropped and counted.
 TEST(ObjReader, ReferencesInEveryFormAndStatementsReadPast) {
     const std::string text =
         "# a square and a triangle\nmtllib m.mtl\no square\nv 0 0 0 1 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
-        "vt 0 0\nvn 0 0 1\ng top\ns 1\nusemtl red\nf 1/1/1 2//1 3/1 4\nv 5 5 5\nf -1 -3 -2\nl 1 2\np 3\n";
+        "vt 0 0\nvn 0 0 1\ng top\ns 1\nusemtl red\nf 1/1/1 2//1 3/1 4\nv 5 5 5 # apex\nf -1 -3 -2 # side\nl 1 2\np 3\n";
     const VolumeMesh mesh = readMesh(tempFile("forms.obj", text));
     EXPECT_EQ(mesh.format, "obj");
     ASSERT_EQ(mesh.points.size(), 5u);
