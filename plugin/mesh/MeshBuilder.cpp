@@ -30,6 +30,16 @@ MeshBuilder::MeshBuilder(std::string path, std::string format) : path_(std::move
     mesh_.format = std::move(format);
 }
 
+void MeshBuilder::addPolygon(const std::vector<int>& nodes) {
+    if (nodes.size() >= 3) {
+        for (std::size_t k = 1; k + 1 < nodes.size(); ++k) mesh_.triangles.push_back({nodes[0], nodes[k], nodes[k + 1]});
+    } else if (nodes.size() == 2) {
+        drop({"line", "lines"});
+    } else {
+        drop({"point", "points"});
+    }
+}
+
 void MeshBuilder::drop(const CellName& name, int count) {
     mesh_.droppedCells += count;
     for (auto& [n, c] : dropped_)

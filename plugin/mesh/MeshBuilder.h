@@ -22,6 +22,9 @@ public:
     const std::string& path() const { return path_; }
     // Counts `count` cells of one kind that are neither tetrahedra nor triangles.
     void drop(const CellName& name, int count = 1);
+    // A surface polygon (point indices in order): 3 or more vertices are fanned into triangles
+    // (0, k, k+1); 2 are dropped as a line, fewer as a point.
+    void addPolygon(const std::vector<int>& nodes);
     // Fills the dropped-cell summary and checks that every cell refers to an existing point.
     VolumeMesh finish();
 

@@ -64,10 +64,10 @@ VolumeMesh readObj(std::string_view content, const std::string& path) {
                               std::to_string(count) + " vertices are defined before it");
                 polygon.push_back(static_cast<int>(zeroBased));
             }
-            if (word == "f" && polygon.size() >= 3) {
-                for (std::size_t k = 1; k + 1 < polygon.size(); ++k) mesh.triangles.push_back({polygon[0], polygon[k], polygon[k + 1]});
-            } else if (polygon.empty()) {
+            if (polygon.empty()) {
                 line.fail("an OBJ '" + std::string(word) + "' statement without vertices");
+            } else if (word == "f") {
+                builder.addPolygon(polygon);
             } else if (word == "p" || polygon.size() == 1) {
                 builder.drop({"point", "points"}, static_cast<int>(word == "p" ? polygon.size() : 1));
             } else {

@@ -143,7 +143,7 @@ VolumeMesh readPly(std::string_view content, const std::string& path) {
     // --- body ---
     MeshBuilder builder(path, "ply");
     VolumeMesh& mesh = builder.mesh();
-    std::vector<long long> polygon;
+    std::vector<int> polygon;
     for (const PlyElement& e : elements) {
         // The properties soro uses: vertex x, y, z; the face's index list.
         int coordinate[3] = {-1, -1, -1}, indices = -1;
@@ -186,17 +186,10 @@ VolumeMesh readPly(std::string_view content, const std::string& path) {
                     const long long index = values.integer(p.type, "a PLY vertex index");
                     if (index < 0 || index > std::numeric_limits<int>::max())
                         file.fail("PLY face " + std::to_string(item) + " refers to vertex " + std::to_string(index));
-                    polygon.push_back(index);
+                    polygon.push_back(static_cast<int>(index));
                 }
                 if (k != indices) continue;
-                if (polygon.size() >= 3) {
-                    for (std::size_t j = 1; j + 1 < polygon.size(); ++j)
-                        mesh.triangles.push_back({static_cast<int>(polygon[0]), static_cast<int>(polygon[j]), static_cast<int>(polygon[j + 1])});
-                } else if (polygon.size() == 2) {
-                    builder.drop({"line", "lines"});
-                } else {
-                    builder.drop({"point", "points"});
-                }
+                builder.addPolygon(polygon);
             }
             if (e.name == "vertex") mesh.points.push_back(point);
         }

@@ -28,6 +28,7 @@ VolumeMesh readSurface(std::string_view content, const std::string& path, const 
     VolumeMesh& mesh = builder.mesh();
     std::map<std::array<double, 3>, int> joined;
     std::vector<int> index;  // assimp vertex -> point
+    std::vector<int> polygon;
     for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
         const aiMesh* part = scene->mMeshes[m];
         index.assign(part->mNumVertices, 0);
@@ -45,14 +46,12 @@ VolumeMesh readSurface(std::string_view content, const std::string& path, const 
         };
         for (unsigned f = 0; f < part->mNumFaces; ++f) {
             const aiFace& face = part->mFaces[f];
-            if (face.mNumIndices >= 3 && face.mIndices) {
-                for (unsigned k = 1; k + 1 < face.mNumIndices; ++k)
-                    mesh.triangles.push_back({point(face.mIndices[0]), point(face.mIndices[k]), point(face.mIndices[k + 1])});
-            } else if (face.mNumIndices == 2) {
-                builder.drop({"line", "lines"});
-            } else {
-                builder.drop({"point", "points"});
-            }
+            polygon.clear();
+            if (face.mNumIndices >= 3 && face.mIndices)
+                for (unsigned k = 0; k < face.mNumIndices; ++k) polygon.push_back(point(face.mIndices[k]));
+            else
+                polygon.resize(face.mNumIndices == 2 ? 2 : 1);  // a line or a point: dropped, its indices unread
+            builder.addPolygon(polygon);
         }
     }
     return builder.finish();
