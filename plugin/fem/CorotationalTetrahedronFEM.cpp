@@ -433,9 +433,100 @@ CorotationalTetrahedronFEM::CorotationalTetrahedronFEM(TetElements elements, std
     linear_ = std::make_unique<LinearTetrahedronFEM>(el, lame_);  // K0, for addPositiveStiffness
     // Rest edge frames (Large)
     restFrame_.resize(el.getNumElements());
+    largeRest_.resize(el.getNumElements());
     for (int e = 0; e < el.getNumElements(); ++e) {
         const Mat3& Dm = el.getRest(e).Dm;
         restFrame_[e] = edgeFrame<double>(Dm.col(0), Dm.col(1));
+        const Mat3 U0inv = inverseUpperTriangular(restFrame_[e].transpose() * Dm);
+        LargeRest& r = largeRest_[e];
+        r = {{U0inv(0, 0), U0inv(0, 1), U0inv(0, 2), U0inv(1, 1), U0inv(1, 2), U0inv(2, 2)},
+             el.getRest(e).volume,
+             1e-18 * Dm.col(0).squaredNorm(),
+             1e-18 * Dm.col(0).cross(Dm.col(1)).squaredNorm()};
+    }
+}
+
+// Large, in the element frames. With Ds = [e1 e2 e3] = Q Us (its QR factorization: Q the edge
+// frame, Us upper triangular) and Dm = Q0 U0 at rest, F Q0 = Ds Dm^-1 Q0 = Q Fh with
+// Fh = Us U0^-1 upper triangular, so R = Q Q0^T, R^T F - I = Q0 (Fh - I) Q0^T and
+//   sigma = Q0 sh Q0^T,  sh = sigma(Fh - I),  N = Q^T F sigma Q0 = Fh sh,
+//   P = Q (sh Q0^T + Z U2^-T [d1 d2]^T),  U2 = leading 2x2 block of Us.
+// The nodal forces [f1 f2 f3] = -V0 P Dm^-T, with Dm^-1 Q0 = U0^-1 and Dm^-1 [d1 d2] = the first
+// two columns of I, are
+//   [f1 f2 f3] = -V0 Q (sh U0^-T + [Z U2^-T, 0]),  f0 = -(f1 + f2 + f3):
+// about 150 flops per element against some 400 through F and P.
+void CorotationalTetrahedronFEM::addForce(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> f) const {
+    if (method_ != Method::Large) {
+        TetForceField::addForce(x, f);
+        return;
+    }
+    const TetElements& el = getElements();
+    el.checkSize(x.size(), "addForce: x");
+    el.checkSize(f.size(), "addForce: f");
+    const double* X = x.data();
+    double* out = f.data();
+    for (int e = 0; e < el.getNumElements(); ++e) {
+        const Tet& t = el.getTet(e);
+        const LargeRest& r = largeRest_[e];
+        double d[3][3];  // d[a] = x_{a+1} - x_0
+        SORO_UNROLL
+        for (int a = 0; a < 3; ++a)
+            SORO_UNROLL
+            for (int i = 0; i < 3; ++i) d[a][i] = X[3 * t[a + 1] + i] - X[3 * t[0] + i];
+        const double n[3] = {d[0][1] * d[1][2] - d[0][2] * d[1][1], d[0][2] * d[1][0] - d[0][0] * d[1][2],
+                             d[0][0] * d[1][1] - d[0][1] * d[1][0]};
+        const double e1Sq = d[0][0] * d[0][0] + d[0][1] * d[0][1] + d[0][2] * d[0][2];
+        const double nSq = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+        if (!(e1Sq > r.e1Min2 && nSq > r.nMin2)) {
+            // Degenerate edge frame: the Polar rotation (calcFirstPiola falls back to it).
+            el.addElementForce(e, calcFirstPiola(e, el.calcDeformationGradient(x, e)), f);
+            continue;
+        }
+        // The frame Q = [a b c] and Us = Q^T Ds
+        const double u11 = std::sqrt(e1Sq), nNorm = std::sqrt(nSq);
+        double q[3][3];  // q[j] = column j of Q
+        SORO_UNROLL
+        for (int i = 0; i < 3; ++i) {
+            q[0][i] = d[0][i] / u11;
+            q[2][i] = n[i] / nNorm;
+        }
+        q[1][0] = q[2][1] * q[0][2] - q[2][2] * q[0][1];
+        q[1][1] = q[2][2] * q[0][0] - q[2][0] * q[0][2];
+        q[1][2] = q[2][0] * q[0][1] - q[2][1] * q[0][0];
+        auto dot = [](const double* u, const double* v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; };
+        const double u12 = dot(q[0], d[1]), u22 = nNorm / u11, u13 = dot(q[0], d[2]), u23 = dot(q[1], d[2]),
+                     u33 = dot(q[2], d[2]);
+        // Fh = Us U0^-1 (upper triangular)
+        const double* w = r.U0inv;  // (11, 12, 13, 22, 23, 33)
+        const double f11 = u11 * w[0], f12 = u11 * w[1] + u12 * w[3], f13 = u11 * w[2] + u12 * w[4] + u13 * w[5];
+        const double f22 = u22 * w[3], f23 = u22 * w[4] + u23 * w[5], f33 = u33 * w[5];
+        // sh = mu (H + H^T) + lambda tr(H) I, H = Fh - I
+        const Lame& m = lame_[e];
+        const double tr = m.lambda * (f11 + f22 + f33 - 3);
+        const double s11 = 2 * m.mu * (f11 - 1) + tr, s22 = 2 * m.mu * (f22 - 1) + tr, s33 = 2 * m.mu * (f33 - 1) + tr;
+        const double s12 = m.mu * f12, s13 = m.mu * f13, s23 = m.mu * f23;
+        // Z from N = Fh sh: Z10 = N10 - N01, Z20 = N20 - N02, Z21 = N21 - N12
+        const double z10 = f22 * s12 + f23 * s13 - (f11 * s12 + f12 * s22 + f13 * s23);
+        const double z20 = f33 * s13 - (f11 * s13 + f12 * s23 + f13 * s33);
+        const double z21 = f33 * s23 - (f22 * s23 + f23 * s33);
+        // S = sh U0^-T + [Z U2^-T, 0]; U0^-T is lower triangular; row 0 of Z U2^-T is zero
+        const double S[3][3] = {
+            {s11 * w[0] + s12 * w[1] + s13 * w[2], s12 * w[3] + s13 * w[4], s13 * w[5]},
+            {s12 * w[0] + s22 * w[1] + s23 * w[2] + z10 / u11, s22 * w[3] + s23 * w[4], s23 * w[5]},
+            {s13 * w[0] + s23 * w[1] + s33 * w[2] + z20 / u11 - z21 * u12 / (u11 * u22), s23 * w[3] + s33 * w[4] + z21 / u22,
+             s33 * w[5]}};
+        // [f1 f2 f3] = -V0 Q S
+        double sum[3] = {0, 0, 0};
+        SORO_UNROLL
+        for (int b = 0; b < 3; ++b)
+            SORO_UNROLL
+            for (int i = 0; i < 3; ++i) {
+                const double fb = -r.volume * (q[0][i] * S[0][b] + q[1][i] * S[1][b] + q[2][i] * S[2][b]);
+                out[3 * t[b + 1] + i] += fb;
+                sum[i] += fb;
+            }
+        SORO_UNROLL
+        for (int i = 0; i < 3; ++i) out[3 * t[0] + i] -= sum[i];
     }
 }
 

@@ -64,6 +64,9 @@ public:
     // SOFA's corotational tangent R K0 R^T per element (positive semi-definite; the exact tangent
     // without the derivative of R), used where the exact one is indefinite.
     void addPositiveStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, ElementMatrixSink& K) const override;
+    // Large: the forces in the element frames, fused over each element (see the .cpp); the same
+    // P as calcFirstPiola to round-off. Polar: the default.
+    void addForce(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> f) const override;
 
 protected:
     double calcEnergyDensity(int e, const Mat3& F) const override;
@@ -83,8 +86,15 @@ private:
 
     std::vector<Lame> lame_;
     Method method_;
-    std::vector<Mat3> restFrame_;
-    std::unique_ptr<LinearTetrahedronFEM> linear_;  // the same elements, linear: K0_e  // Q0 per element (Large)
+    std::vector<Mat3> restFrame_;                   // Q0 per element (Large)
+    // Large, per element for addForce: U0^-1 (upper triangular, Dm = Q0 U0) as (11, 12, 13, 22,
+    // 23, 33), V0, and the squared |e1|, |e1 x e2| below which the edge frame is degenerate.
+    struct LargeRest {
+        double U0inv[6];
+        double volume, e1Min2, nMin2;
+    };
+    std::vector<LargeRest> largeRest_;
+    std::unique_ptr<LinearTetrahedronFEM> linear_;  // the same elements, linear: K0_e
 };
 
 }  // namespace soro::fem

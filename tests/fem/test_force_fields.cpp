@@ -153,6 +153,28 @@ TEST(ForceFields, OtherModelsStayFiniteWhenInvertedOrCollapsed) {
         }
 }
 
+TEST(ForceFields, LargeFallsBackToPolarWhereItsEdgeFrameDegenerates) {
+    // Large takes its frame from the first edge and face; with the first edge collapsed (node 1 on
+    // node 0) or the first face flat (node 2 on the line of nodes 0-1) it uses the polar rotation,
+    // so its force is Polar's, while the elements around it keep the edge frame.
+    const std::vector<Vec3> p = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1), Vec3(1, 1, 1)};
+    const std::vector<Tet> one = {Tet{0, 1, 2, 3}};
+    using Co = CorotationalTetrahedronFEM;
+    const Co large(p, one, kE, kNu, Co::Method::Large), polar(p, one, kE, kNu, Co::Method::Polar);
+    Eigen::VectorXd collapsedEdge(15), flatFace(15);
+    collapsedEdge << 0.1, 0.2, 0, 0.1, 0.2, 0, 0.1, 1.2, 0.1, 0, 0.3, 1.1, 1, 1, 1;
+    flatFace << 0, 0, 0, 1.2, 0.1, 0, 2.4, 0.2, 0, 0.1, -0.2, 0.9, 1, 1, 1;
+    for (const Eigen::VectorXd& x : {collapsedEdge, flatFace}) {
+        const Eigen::VectorXd fPolar = calcForce(polar, x);
+        ASSERT_GT(fPolar.norm(), 0);
+        EXPECT_LT((calcForce(large, x) - fPolar).norm(), 1e-12 * fPolar.norm());
+    }
+    // Not degenerate: the edge frame's force differs from Polar's (a shear is not a rotation)
+    Eigen::VectorXd sheared(15);
+    sheared << 0, 0, 0, 1, 0, 0, 0.3, 1, 0, 0, 0, 1, 1, 1, 1;
+    EXPECT_GT((calcForce(large, sheared) - calcForce(polar, sheared)).norm(), 1e-3 * calcForce(polar, sheared).norm());
+}
+
 TEST(ForceFields, PolarDerivativesOnInvertedElement) {
     // Polar with det F < 0 (reflected SVD) is smooth away from s_i + s_j = 0: check derivatives
     const std::vector<Vec3> p = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
