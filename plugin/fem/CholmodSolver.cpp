@@ -79,6 +79,13 @@ struct CholmodSolver::Impl {
         cholmod_dense* E = nullptr;
     };
     std::map<int, Workspace> workspaces;
+    // One-column solves on a supernodal factor go through one small BLAS call per supernode: a
+    // simplicial copy of the same L solves them faster (Diamond mesh: 0.17 against 0.27 ms), so a
+    // factor that serves a second one-column solve gets that copy (made once per factorization,
+    // about the cost of one solve; factor reuse then pays it back at every later solve).
+    cholmod_factor* simplicialCopy = nullptr;
+    Workspace simplicialWorkspace;
+    int oneColumnSolves = 0;  // on the current factor
     std::shared_ptr<const void> pattern;  // pattern analyzed into L
     std::vector<int> fixedFactorRows;     // the fixed DOFs, in the factor's order
 
@@ -114,6 +121,7 @@ struct CholmodSolver::Impl {
     }
     ~Impl() {
         freeWorkspace();
+        cholmod_free_factor(&simplicialCopy, &common);
         cholmod_free_factor(&L, &common);
         cholmod_finish(&common);
     }
@@ -121,6 +129,8 @@ struct CholmodSolver::Impl {
         for (auto& [columns, w] : workspaces)
             for (cholmod_dense** d : {&w.B, &w.X, &w.Y, &w.E}) cholmod_free_dense(d, &common);
         workspaces.clear();
+        Workspace& w = simplicialWorkspace;
+        for (cholmod_dense** d : {&w.B, &w.X, &w.Y, &w.E}) cholmod_free_dense(d, &common);
     }
     // Orders A's pattern, builds P A P^T's pattern and its symbolic factor L (see above).
     void analyze(const SparseAssembler& A);
@@ -216,6 +226,8 @@ void CholmodSolver::Impl::analyze(const SparseAssembler& A) {
 void CholmodSolver::factorize(const SparseAssembler& A) {
     Impl& s = *impl_;
     s.factored = false;
+    cholmod_free_factor(&s.simplicialCopy, &s.common);
+    s.oneColumnSolves = 0;
     // Symbolic analysis only for a pattern this solver has not analyzed.
     if (s.pattern != A.getPatternHandle()) s.analyze(A);
 
@@ -248,8 +260,21 @@ void CholmodSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& B, Eigen::Ref
     const int m = static_cast<int>(B.cols());
     if (m == 0) return;
 
+    // The factor to solve with: L, or for repeated one-column solves its simplicial copy.
+    cholmod_factor* L = s.L;
+    Impl::Workspace* workspace = &s.workspaces[m];
+    if (m == 1 && s.L->is_super && ++s.oneColumnSolves >= 2) {
+        if (!s.simplicialCopy) {
+            s.simplicialCopy = cholmod_copy_factor(s.L, &s.common);
+            if (!s.simplicialCopy) s.check("cholmod_copy_factor");
+            // numeric LL^T, simplicial, packed, monotonic
+            if (!cholmod_change_factor(CHOLMOD_REAL, 1, 0, 1, 1, s.simplicialCopy, &s.common)) s.check("cholmod_change_factor");
+        }
+        L = s.simplicialCopy;
+        workspace = &s.simplicialWorkspace;
+    }
     // P B into CHOLMOD's dense workspace, with zeros on the fixed DOFs (so that X = 0 there).
-    Impl::Workspace& w = s.workspaces[m];
+    Impl::Workspace& w = *workspace;
     if (!w.B) {
         w.B = cholmod_allocate_dense(s.n, m, s.n, CHOLMOD_REAL, &s.common);
         if (!w.B) s.check("cholmod_allocate_dense");
@@ -260,7 +285,7 @@ void CholmodSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& B, Eigen::Ref
     for (int k : s.fixedFactorRows) Bc.row(k).setZero();
 
     // One pass over the factor for all m columns, then X = P^T (P A P^T)^-1 P B.
-    if (!cholmod_solve2(CHOLMOD_A, s.L, w.B, nullptr, &w.X, nullptr, &w.Y, &w.E, &s.common)) s.check("cholmod_solve2");
+    if (!cholmod_solve2(CHOLMOD_A, L, w.B, nullptr, &w.X, nullptr, &w.Y, &w.E, &s.common)) s.check("cholmod_solve2");
     s.check("cholmod_solve2");
     const Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>> Xc(static_cast<const double*>(w.X->x), s.n, m,
                                                                          Eigen::OuterStride<>(static_cast<int>(w.X->d)));
