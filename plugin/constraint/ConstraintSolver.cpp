@@ -5,6 +5,7 @@
 #include "core/Sample.h"
 #include "core/Scene.h"
 #include "fem/BoxQP.h"
+#include "fem/TetElements.h"
 #include "softbody/MechanicalObject.h"
 #include "solver/EulerImplicitSolver.h"
 #include "solver/SoftBodySolver.h"
@@ -45,6 +46,7 @@ void ConstraintSolver::init(Scene& scene) {
     if (refactorEvery.get() == 1) {
         if (refactorDisplacement.get() > 0) fail(refactorDisplacement, "has no effect unless refactorEvery > 1");
         if (checkCompliance.get()) fail(checkCompliance, "has no effect unless refactorEvery > 1");
+        if (complianceTolerance.get() > 0) fail(complianceTolerance, "has no effect unless refactorEvery > 1");
         if (heldCompliance.get() != "auto") fail(heldCompliance, "has no effect unless refactorEvery > 1");
     } else {
         const auto* euler = dynamic_cast<const EulerImplicitSolver*>(solver_);
@@ -79,6 +81,10 @@ void ConstraintSolver::init(Scene& scene) {
         fail("found no CableConstraint, CableActuator or PositionEffector in " + getNode()->getPath() + " or below");
     if (checkCompliance.get() && (effectors_.empty() || actuators_.empty()))
         fail(checkCompliance, "compares W_ea: needs at least one actuator and one PositionEffector");
+    if (complianceTolerance.get() > 0 && (effectors_.empty() || actuators_.empty()))
+        fail(complianceTolerance, "measures the drift of W_ea: needs at least one actuator and one PositionEffector");
+    if (complianceTolerance.get() > 0 && heldCompliance.get() == "solve")
+        fail(complianceTolerance, "measures the drift of W_ea on the point compliance: needs heldCompliance=\"points\" or \"auto\"");
 }
 
 void ConstraintSolver::addToSystem(SystemBuilder& builder) {
@@ -165,6 +171,7 @@ public:
             if (stepper_->canReuseFactor()) {
                 // That factor is A(x_0), the operator of the first step.
                 xRefactored_ = x;
+                keepDeformationAtFactor(x);
                 samplesOnFactor_ = 0;
                 space_.refactored = true;
             }
@@ -180,10 +187,12 @@ public:
             Eigen::VectorXd load = calcExternalForce();
             if (m > 0) load += calcActuatorRows(x).transpose() * lambdaPrev;
             const Eigen::VectorXd xStart = x;
-            if (needsRefactor(x)) {
+            const double motion = calcMotionSinceFactor(x), strain = calcDeformationChangeSinceFactor(x);
+            if (needsRefactor(motion, strain)) {
                 PhaseTimer timer(space_.timing.factorization);
                 stepper_->refactorAt(x);
                 xRefactored_ = x;
+                keepDeformationAtFactor(x);
                 samplesOnFactor_ = 0;
                 space_.refactored = true;
             }
@@ -196,6 +205,7 @@ public:
             Eigen::MatrixXd Y, ha;
             if (usesPointCompliance()) ha = linearizeWithPointCompliance(x);
             else Y = linearize(x, nullptr);  // with the factor held (the step's)
+            if (space_.refactored) adaptAllowedDeformationChange(strain);
             if (checkStepper_) {
                 const Clock::time_point checkStart = Clock::now();
                 space_.complianceError = calcComplianceError(xStart, x);
@@ -273,15 +283,56 @@ private:
     Eigen::VectorXd externalLoad_;  // setExternalLoad (3n, mN); empty: none
     bool hold_ = false;             // setHold
 
-    // Factor reuse: refactor before this sample's step?
-    bool needsRefactor(const Eigen::VectorXd& x) const {
-        if (xRefactored_.size() != x.size() || samplesOnFactor_ >= component_.refactorEvery.get()) return true;
-        const double limit = component_.refactorDisplacement.get();
-        if (limit <= 0) return false;
-        const Eigen::VectorXd u = x - xRefactored_;
+    // Factor reuse: the largest node motion since the held factor was made (mm; infinite if none).
+    double calcMotionSinceFactor(const Eigen::VectorXd& x) const {
+        if (xRefactored_.size() != x.size()) return std::numeric_limits<double>::infinity();
         double largest = 0;
-        for (Eigen::Index i = 0; i + 2 < u.size(); i += 3) largest = std::max(largest, u.segment<3>(i).squaredNorm());
-        return largest > limit * limit;
+        for (Eigen::Index i = 0; i + 2 < x.size(); i += 3)
+            largest = std::max(largest, (x.segment<3>(i) - xRefactored_.segment<3>(i)).squaredNorm());
+        return std::sqrt(largest);
+    }
+
+    // complianceTolerance: the largest change of an element's deformation gradient since the held
+    // factor was made, max_e max_ij |F_e(x) - F_e(x_factor)| (infinite if none; 0 without the
+    // tolerance). It measures what the operator depends on, rotations and strains element by
+    // element, where the node motion is dominated by rigid swinging.
+    double calcDeformationChangeSinceFactor(const Eigen::VectorXd& x) const {
+        if (component_.complianceTolerance.get() <= 0) return 0;
+        if (deformationAtFactor_.empty()) return std::numeric_limits<double>::infinity();
+        double largest = 0;
+        for (int e = 0; e < elements_->getNumElements(); ++e)
+            largest = std::max(largest, (elements_->calcDeformationGradient(x, e) - deformationAtFactor_[e]).cwiseAbs().maxCoeff());
+        return largest;
+    }
+    void keepDeformationAtFactor(const Eigen::VectorXd& x) {
+        if (component_.complianceTolerance.get() <= 0) return;
+        if (!elements_) {
+            const fem::SoftBodyModel& model = component_.getSolver().getModel();
+            elements_ = std::make_unique<fem::TetElements>(component_.getSolver().getBody().getRestPositions(), model.tetrahedra);
+        }
+        deformationAtFactor_.resize(static_cast<size_t>(elements_->getNumElements()));
+        for (int e = 0; e < elements_->getNumElements(); ++e) deformationAtFactor_[e] = elements_->calcDeformationGradient(x, e);
+    }
+
+    // Factor reuse: refactor before this sample's step, the nodes having moved this much and the
+    // elements' deformation gradients changed this much?
+    bool needsRefactor(double motion, double deformationChange) const {
+        if (!std::isfinite(motion) || samplesOnFactor_ >= component_.refactorEvery.get()) return true;
+        const double limit = component_.refactorDisplacement.get();
+        if (limit > 0 && motion > limit) return true;
+        return component_.complianceTolerance.get() > 0 && deformationChange > allowedChange_;
+    }
+
+    // complianceTolerance: after a factorization made once the deformation gradients had changed
+    // by d, with the held W_ea and the new one at this sample's rows (factorJump_, the relative
+    // difference the held factor had reached): the drift rate r = factorJump_ / d sets the change
+    // allowed until the next factorization, 0.8 tolerance / r, at most twice d (so that a rate
+    // that grows is measured again soon).
+    void adaptAllowedDeformationChange(double deformationChange) {
+        const double tolerance = component_.complianceTolerance.get();
+        if (tolerance <= 0 || !std::isfinite(deformationChange) || deformationChange <= 0 || !std::isfinite(factorJump_)) return;
+        const double rate = factorJump_ / deformationChange;
+        allowedChange_ = rate > 0 ? std::min(0.8 * tolerance / rate, 2 * deformationChange) : 2 * deformationChange;
     }
 
     // Factor reuse: the compliance of the held factor on the constraint points. Every row is
@@ -302,7 +353,7 @@ private:
     // way one with m columns at every sample.
     bool usesPointCompliance() {
         if (component_.refactorEvery.get() == 1 || component_.heldCompliance.get() == "solve") return false;
-        if (component_.heldCompliance.get() == "points") return true;
+        if (component_.heldCompliance.get() == "points" || component_.complianceTolerance.get() > 0) return true;
         if (held_.Jt.size() == 0) setUpPointCompliance(component_.getSolver().getBody().getRestPositions().size());
         return held_.Jt.cols() <= 4 * static_cast<Eigen::Index>(component_.getActuators().size());
     }
@@ -367,6 +418,9 @@ private:
         }
         PhaseTimer timer(space_.timing.compliance);
         if (space_.refactored || !held_.valid) {
+            // complianceTolerance: how far the held W_ea had drifted, at this sample's rows.
+            factorJump_ = std::numeric_limits<double>::quiet_NaN();
+            if (held_.valid) heldWea_ = he * (held_.C * ha.transpose());
             held_.Z = stepper_->updOperatorFactor(x).solve(held_.Jt);
             held_.C = held_.Jt.transpose() * held_.Z;
             held_.C = 0.5 * (held_.C + held_.C.transpose()).eval();  // symmetric to round-off
@@ -375,6 +429,8 @@ private:
         const Eigen::MatrixXd ChaT = held_.C * ha.transpose();
         space_.Waa = ha * ChaT;
         space_.Wea = he * ChaT;
+        if (space_.refactored && heldWea_.size() == space_.Wea.size() && space_.Wea.norm() > 0)
+            factorJump_ = (space_.Wea - heldWea_).norm() / space_.Wea.norm();
         space_.deltaAFree = calcShortening(x);
         space_.deltaEFree = calcEffectorValues(x);
         return ha;
@@ -676,6 +732,11 @@ private:
     std::unique_ptr<SoftBodyStepper> checkStepper_;  // checkCompliance: exact factors at every sample
     Eigen::VectorXd xRefactored_;                    // factor reuse: where the held factor was made
     int samplesOnFactor_ = 0;                        // steps taken with it
+    std::unique_ptr<fem::TetElements> elements_;     // complianceTolerance: the body's elements,
+    std::vector<fem::Mat3> deformationAtFactor_;     // their F where the held factor was made,
+    double allowedChange_ = 0;                       // and the change of F allowed on it
+    Eigen::MatrixXd heldWea_;                        // the held factor's W_ea at a refresh
+    double factorJump_ = std::numeric_limits<double>::quiet_NaN();  // |W_ea - heldWea_| / |W_ea| there
     PointCompliance held_;                           // and its compliance on the constraint points
     long sampleIndex_ = 0;
     std::vector<ActuatorCommand> commands_;

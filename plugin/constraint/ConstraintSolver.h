@@ -25,7 +25,13 @@
 // refactorEvery = k > 1 the operator A is factored at most every k samples (and whenever a node
 // moved more than refactorDisplacement since the last factorization); in between, the free motion
 // and Y = A^-1 H_a^T use the factor held, so W is that of A at the last refresh with the rows of
-// the current sample (the paper's assumption: W constant between samples).
+// the current sample (the paper's assumption: W constant between samples). complianceTolerance
+// chooses the refreshes from the drift of W_ea itself: at each factorization the held point
+// compliance and the new one give the relative change of W_ea at that sample's rows, which,
+// divided by the largest change of an element's deformation gradient since the held factor
+// (rotations and strains: what A depends on), is the drift rate; the next factorization comes
+// when rate x change would reach 0.8 x the tolerance (the change allowed at most doubling from one
+// factor to the next). Measured against the exact W_ea (checkCompliance) in docs/constraints.md.
 // Actuators and effectors are found in this node and the nodes below it.
 #include "constraint/ConstraintSpace.h"
 #include "core/Component.h"
@@ -70,6 +76,13 @@ public:
                                       "With refactorEvery > 1: refactor as well when a node moved more than this since the "
                                       "last factorization (0: no such test)",
                                       Check().nonNegative()};
+    Attr<double> complianceTolerance{this, "complianceTolerance", 0.0, "",
+                                     "With refactorEvery > 1: refactor as well before the held W_ea is expected to differ from "
+                                     "the exact one by more than this (relative, Frobenius): each factorization measures the "
+                                     "change of W_ea it made per unit of the largest change of an element's deformation "
+                                     "gradient since the last one, which sets the change allowed until the next (uses the "
+                                     "point compliance; 0: no such test)",
+                                     Check().range(0, 1)};
     Attr<std::string> heldCompliance{this, "heldCompliance", "auto", "",
                                      "With refactorEvery > 1, how W uses the held factor: points (A^-1 on the constraint points, "
                                      "made once per factorization: one solve with 3 columns per point), solve (A^-1 H_a^T solved at "

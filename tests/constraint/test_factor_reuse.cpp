@@ -150,6 +150,37 @@ TEST(FactorReuse, DisplacementCriterionRefreshesOnMotionAndBoundsTheError) {
     EXPECT_LT(fineError, 0.5 * coarseError);
 }
 
+TEST(FactorReuse, ComplianceToleranceBoundsTheMeasuredError) {
+    // complianceTolerance: each factorization measures how fast W_ea drifted per mm of motion
+    // and sets the motion allowed until the next; the exact W_ea (checkCompliance, an independent
+    // factorization at every sample) then stays within the tolerance, and a tighter tolerance
+    // refactors more often.
+    struct Outcome {
+        double worst = 0;
+        int refactorizations = 0;
+    };
+    auto runWith = [](double tolerance) {
+        const Recorded r = run(fallingBeam(kTwoCables, "refactorEvery=\"1000\" checkCompliance=\"true\" complianceTolerance=\"" +
+                                                           std::to_string(tolerance) + "\""),
+                               60);
+        Outcome o;
+        for (const SampleRecord& s : r.samples) {
+            if (s.index == 0) continue;
+            o.refactorizations += s.refactored;
+            o.worst = std::max(o.worst, s.complianceError);
+        }
+        return o;
+    };
+    const Outcome loose = runWith(0.02), tight = runWith(0.005);
+    std::printf("tolerance 0.02: %d factorizations, worst %.3e; 0.005: %d, worst %.3e\n", loose.refactorizations, loose.worst,
+                tight.refactorizations, tight.worst);
+    EXPECT_LE(loose.worst, 0.02);
+    EXPECT_LE(tight.worst, 0.005);
+    EXPECT_LT(loose.refactorizations, tight.refactorizations);
+    EXPECT_LT(tight.refactorizations, 59);  // the factor is reused at all
+    EXPECT_GT(loose.worst, 0.1 * 0.02);     // and the tolerance is what bounds it, not refactoring at every sample
+}
+
 TEST(FactorReuse, ConfigurationErrorsNameTheAttribute) {
     auto expectError = [](const std::string& xml, const std::string& attribute, const std::string& fragment) {
         try {
@@ -173,6 +204,10 @@ TEST(FactorReuse, ConfigurationErrorsNameTheAttribute) {
     expectError(fallingBeam(kTwoCables, "checkCompliance=\"true\""), "checkCompliance", "refactorEvery > 1");
     expectError(fallingBeam(kTwoCables, "refactorDisplacement=\"1\""), "refactorDisplacement", "refactorEvery > 1");
     expectError(fallingBeam(kTwoCables, "heldCompliance=\"points\""), "heldCompliance", "refactorEvery > 1");
+    expectError(fallingBeam(kTwoCables, "complianceTolerance=\"0.01\""), "complianceTolerance", "refactorEvery > 1");
+    expectError(fallingBeam(kTwoCables, "refactorEvery=\"10\" complianceTolerance=\"1.5\""), "complianceTolerance", "1");
+    expectError(fallingBeam(kTwoCables, "refactorEvery=\"10\" complianceTolerance=\"0.01\" heldCompliance=\"solve\""),
+                "complianceTolerance", "heldCompliance=\"points\"");
 }
 
 TEST(FactorReuse, SingularActuatorCompliance) {
