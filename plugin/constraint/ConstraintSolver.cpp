@@ -83,8 +83,6 @@ void ConstraintSolver::init(Scene& scene) {
         fail(checkCompliance, "compares W_ea: needs at least one actuator and one PositionEffector");
     if (complianceTolerance.get() > 0 && (effectors_.empty() || actuators_.empty()))
         fail(complianceTolerance, "measures the drift of W_ea: needs at least one actuator and one PositionEffector");
-    if (complianceTolerance.get() > 0 && heldCompliance.get() == "solve")
-        fail(complianceTolerance, "measures the drift of W_ea on the point compliance: needs heldCompliance=\"points\" or \"auto\"");
 }
 
 void ConstraintSolver::addToSystem(SystemBuilder& builder) {
@@ -189,8 +187,22 @@ public:
             const Eigen::VectorXd xStart = x;
             const double motion = calcMotionSinceFactor(x), strain = calcDeformationChangeSinceFactor(x);
             if (needsRefactor(motion, strain)) {
-                PhaseTimer timer(space_.timing.factorization);
-                stepper_->refactorAt(x);
+                // complianceTolerance without the point compliance: the held and the new factor's
+                // W_ea at the rows of x_k (two m-column solves, at refreshes only).
+                const bool measureByRows = component_.complianceTolerance.get() > 0 && !usesPointCompliance() && xRefactored_.size();
+                auto calcWea = [&] {
+                    PhaseTimer timer(space_.timing.compliance);
+                    return Eigen::MatrixXd(calcEffectorRows(x) * stepper_->updLastFactor().solve(Eigen::MatrixXd(calcActuatorRows(x).transpose())));
+                };
+                if (measureByRows) heldWea_ = calcWea();
+                {
+                    PhaseTimer timer(space_.timing.factorization);
+                    stepper_->refactorAt(x);
+                }
+                if (measureByRows) {
+                    const Eigen::MatrixXd W = calcWea();
+                    factorJump_ = W.norm() > 0 ? (W - heldWea_).norm() / W.norm() : std::numeric_limits<double>::quiet_NaN();
+                }
                 xRefactored_ = x;
                 keepDeformationAtFactor(x);
                 samplesOnFactor_ = 0;
@@ -353,7 +365,7 @@ private:
     // way one with m columns at every sample.
     bool usesPointCompliance() {
         if (component_.refactorEvery.get() == 1 || component_.heldCompliance.get() == "solve") return false;
-        if (component_.heldCompliance.get() == "points" || component_.complianceTolerance.get() > 0) return true;
+        if (component_.heldCompliance.get() == "points") return true;
         if (held_.Jt.size() == 0) setUpPointCompliance(component_.getSolver().getBody().getRestPositions().size());
         return held_.Jt.cols() <= 4 * static_cast<Eigen::Index>(component_.getActuators().size());
     }

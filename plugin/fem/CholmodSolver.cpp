@@ -67,6 +67,8 @@ static void keepFreedMemory() {
     });
 }
 
+constexpr double kSimplicialSolveFlopsPerEntry = 100;
+
 struct CholmodSolver::Impl {
     cholmod_common common;
     cholmod_factor* L = nullptr;
@@ -79,10 +81,13 @@ struct CholmodSolver::Impl {
         cholmod_dense* E = nullptr;
     };
     std::map<int, Workspace> workspaces;
-    // One-column solves on a supernodal factor go through one small BLAS call per supernode: a
-    // simplicial copy of the same L solves them faster (Diamond mesh: 0.17 against 0.27 ms), so a
-    // factor that serves a second one-column solve gets that copy (made once per factorization,
-    // about the cost of one solve; factor reuse then pays it back at every later solve).
+    // One-column solves on a supernodal factor with small supernodes go through one small BLAS
+    // call per supernode: a simplicial copy of the same L solves them faster (Diamond mesh, 60
+    // flops per entry of L: 0.17 against 0.27 ms), so such a factor that serves a second
+    // one-column solve gets that copy (made once per factorization, about the cost of two solves;
+    // factor reuse then pays it back at every later solve). With large supernodes (the boxes,
+    // 270-670 flops per entry) the supernodal solve is the faster one (box5k: 7.4 against 10.8 ms
+    // for the step's solve): below kSimplicialSolveFlopsPerEntry only.
     cholmod_factor* simplicialCopy = nullptr;
     Workspace simplicialWorkspace;
     int oneColumnSolves = 0;  // on the current factor
@@ -263,7 +268,7 @@ void CholmodSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& B, Eigen::Ref
     // The factor to solve with: L, or for repeated one-column solves its simplicial copy.
     cholmod_factor* L = s.L;
     Impl::Workspace* workspace = &s.workspaces[m];
-    if (m == 1 && s.L->is_super && ++s.oneColumnSolves >= 2) {
+    if (m == 1 && s.L->is_super && s.common.fl < kSimplicialSolveFlopsPerEntry * s.common.lnz && ++s.oneColumnSolves >= 2) {
         if (!s.simplicialCopy) {
             s.simplicialCopy = cholmod_copy_factor(s.L, &s.common);
             if (!s.simplicialCopy) s.check("cholmod_copy_factor");

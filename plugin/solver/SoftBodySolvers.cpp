@@ -95,6 +95,7 @@ public:
         stepFactorIsCurrent_ = false;
         return euler_.updFactor();
     }
+    fem::CholmodSolver& updLastFactor() override { return euler_.updFactor(); }
     bool canReuseFactor() const override { return solver_.substeps.get() == 1 && solver_.newtonIterations.get() == 1; }
     void refactorAt(const Eigen::VectorXd& x) override {
         try {

@@ -159,9 +159,9 @@ TEST(FactorReuse, ComplianceToleranceBoundsTheMeasuredError) {
         double worst = 0;
         int refactorizations = 0;
     };
-    auto runWith = [](double tolerance) {
+    auto runWith = [](double tolerance, const std::string& way) {
         const Recorded r = run(fallingBeam(kTwoCables, "refactorEvery=\"1000\" checkCompliance=\"true\" complianceTolerance=\"" +
-                                                           std::to_string(tolerance) + "\""),
+                                                           std::to_string(tolerance) + "\" heldCompliance=\"" + way + "\""),
                                60);
         Outcome o;
         for (const SampleRecord& s : r.samples) {
@@ -171,14 +171,19 @@ TEST(FactorReuse, ComplianceToleranceBoundsTheMeasuredError) {
         }
         return o;
     };
-    const Outcome loose = runWith(0.02), tight = runWith(0.005);
-    std::printf("tolerance 0.02: %d factorizations, worst %.3e; 0.005: %d, worst %.3e\n", loose.refactorizations, loose.worst,
-                tight.refactorizations, tight.worst);
-    EXPECT_LE(loose.worst, 0.02);
-    EXPECT_LE(tight.worst, 0.005);
-    EXPECT_LT(loose.refactorizations, tight.refactorizations);
-    EXPECT_LT(tight.refactorizations, 59);  // the factor is reused at all
-    EXPECT_GT(loose.worst, 0.1 * 0.02);     // and the tolerance is what bounds it, not refactoring at every sample
+    // Both ways of holding the compliance: the drift measured on the point compliance (points)
+    // or by two solves at the rows of the refresh sample (solve).
+    for (const std::string way : {"points", "solve"}) {
+        SCOPED_TRACE(way);
+        const Outcome loose = runWith(0.02, way), tight = runWith(0.005, way);
+        std::printf("%s: tolerance 0.02: %d factorizations, worst %.3e; 0.005: %d, worst %.3e\n", way.c_str(), loose.refactorizations,
+                    loose.worst, tight.refactorizations, tight.worst);
+        EXPECT_LE(loose.worst, 0.02);
+        EXPECT_LE(tight.worst, 0.005);
+        EXPECT_LT(loose.refactorizations, tight.refactorizations);
+        EXPECT_LT(tight.refactorizations, 59);  // the factor is reused at all
+        EXPECT_GT(loose.worst, 0.1 * 0.02);     // and the tolerance is what bounds it, not refactoring at every sample
+    }
 }
 
 TEST(FactorReuse, ConfigurationErrorsNameTheAttribute) {
@@ -206,8 +211,6 @@ TEST(FactorReuse, ConfigurationErrorsNameTheAttribute) {
     expectError(fallingBeam(kTwoCables, "heldCompliance=\"points\""), "heldCompliance", "refactorEvery > 1");
     expectError(fallingBeam(kTwoCables, "complianceTolerance=\"0.01\""), "complianceTolerance", "refactorEvery > 1");
     expectError(fallingBeam(kTwoCables, "refactorEvery=\"10\" complianceTolerance=\"1.5\""), "complianceTolerance", "1");
-    expectError(fallingBeam(kTwoCables, "refactorEvery=\"10\" complianceTolerance=\"0.01\" heldCompliance=\"solve\""),
-                "complianceTolerance", "heldCompliance=\"points\"");
 }
 
 TEST(FactorReuse, SingularActuatorCompliance) {
