@@ -21,9 +21,11 @@ std::ostream& operator<<(std::ostream& out, const BallState& s) {
                << s.pivotForce.transpose() << " mN, pivot at " << s.pivot.transpose() << " mm";
 }
 
-Vec3 stepBall(BallState& ball, const Vec3& pivot, double mass, double length, const Vec3& gravity, double h) {
-    // Unconstrained semi-implicit step under gravity.
-    const Vec3 velocity = ball.velocity + h * gravity;
+Vec3 stepBall(BallState& ball, const Vec3& pivot, double mass, double length, const Vec3& gravity, double h,
+              const Vec3& pivotVelocity, double damping) {
+    // Unconstrained semi-implicit step under gravity and the damping relative to the pivot.
+    const Vec3 dampingAcceleration = -damping * (ball.velocity - pivotVelocity);
+    const Vec3 velocity = ball.velocity + h * (gravity + dampingAcceleration);
     const Vec3 free = ball.position + h * velocity;
     // A taut string: project back onto the sphere of radius L around the pivot. A slack one
     // (the ball inside the sphere) pulls nothing.
@@ -33,7 +35,8 @@ Vec3 stepBall(BallState& ball, const Vec3& pivot, double mass, double length, co
     // The velocity consistent with the projected motion; the string's impulse gives its force.
     ball.velocity = (projected - ball.position) / h;
     ball.position = projected;
-    return -mass * (projected - free) / (h * h);
+    // The string's pull, and the reaction of the damping where the string is tied.
+    return -mass * (projected - free) / (h * h) - mass * dampingAcceleration;
 }
 
 namespace {
@@ -71,7 +74,8 @@ public:
         const int n = component_.substeps.get();
         const double h = dt_ / n;
         Vec3 pull = Vec3::Zero();
-        for (int s = 0; s < n; ++s) pull += stepBall(ball, pivot + (s + 1) * h * pivotVelocity, mass, length, g, h);
+        const double damping = 2 * component_.dampingRatio.get() * std::sqrt(g.norm() / length);
+        for (int s = 0; s < n; ++s) pull += stepBall(ball, pivot + (s + 1) * h * pivotVelocity, mass, length, g, h, pivotVelocity, damping);
         ball.pivotForce = pull / n;
         task_->setExternalLoad(component_.calcNodalLoad(ball.pivotForce));
     }

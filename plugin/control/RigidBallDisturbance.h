@@ -11,11 +11,14 @@
 //      p(t) = p_k + (p_k - p_k-1) (t - t_k) / T (a first-order prediction; holding p_k instead
 //      lags the plant by a sample, which pumps energy into the ball's bounce on the beam);
 //   2. the ball (b, v: mm, mm/s) is advanced over [t_k, t_k+1] by `substeps` steps h of a
-//      projected semi-implicit Euler (RATTLE-like, symplectic): v += h g, b* = b + h v,
+//      projected semi-implicit Euler (RATTLE-like, symplectic when undamped):
+//      v += h (g - c (v - p')), b* = b + h v,
 //      b' = p + L (b* - p) / |b* - p| when |b* - p| > L (else b' = b*: the string is slack),
-//      v = (b' - b) / h;
-//   3. the string's pull on the pivot, F = -m (b' - b*) / h^2 (mN = kg mm/s^2; m g when the ball
-//      hangs still), averaged over the substeps, is the plant's external load over the next sample:
+//      v = (b' - b) / h, with c = 2 zeta sqrt(g / L) the damping of the swing relative to the
+//      pivot (dampingRatio zeta: friction where the string is tied and air drag, lumped; 0 by
+//      default; a free swing then decays as exp(-zeta sqrt(g/L) t));
+//   3. the string's pull on the pivot, F = -m (b' - b*) / h^2 + m c (v - p') (mN = kg mm/s^2;
+//      m g when the ball hangs still), averaged over the substeps, is the plant's external load over the next sample:
 //      mapped to the body's DOFs with the transpose of the point's rows (barycentric weights,
 //      J^T F), set with ConstraintSolverTask::setExternalLoad.
 // Limit of the explicit coupling (the added-mass instability of staggered co-simulation): the
@@ -24,7 +27,7 @@
 // ball settles, a 2 g one chatters sample to sample), and the plant needs damping (Rayleigh):
 // on a quasi-static plant the ball bounces on the beam for ever.
 // The string is inextensible and pulls only when taut (it goes slack, e.g. when the pivot drops
-// faster than the ball falls); no damping. The ball's position and velocity, the load and the
+// faster than the ball falls). The ball's position and velocity, the load and the
 // last pivot are Simbody discrete state (a copied State restores them).
 // The ball starts at rest at angle `initialAngle` from the vertical (the direction of gravity),
 // displaced along `swingDirection` (made perpendicular to gravity). Needs gravity.
@@ -52,9 +55,11 @@ struct BallState {
 };
 std::ostream& operator<<(std::ostream& out, const BallState& s);
 
-// One step h (s) of the pendulum of mass m (kg), length L (mm), pivot p (mm), gravity g (mm/s^2)
-// (step 2 above); returns the string's pull on the pivot over the step (mN).
-Vec3 stepBall(BallState& ball, const Vec3& pivot, double mass, double length, const Vec3& gravity, double h);
+// One step h (s) of the pendulum of mass m (kg), length L (mm), pivot p (mm) moving at
+// pivotVelocity (mm/s), gravity g (mm/s^2), damping c (1/s) (step 2 above); returns the string's
+// pull on the pivot over the step (mN).
+Vec3 stepBall(BallState& ball, const Vec3& pivot, double mass, double length, const Vec3& gravity, double h,
+              const Vec3& pivotVelocity = Vec3::Zero(), double damping = 0);
 
 class RigidBallDisturbance : public Component {
 public:
@@ -67,6 +72,10 @@ public:
     Attr<double> initialAngle{this, "initialAngle", 0.0, "deg", "Initial swing: angle of the string from the vertical, ball at rest",
                               Check().range(-179, 179)};
     Attr<Vec3> swingDirection{this, "swingDirection", Vec3::UnitX(), "", "Direction of the initial swing (its part perpendicular to gravity)"};
+    Attr<double> dampingRatio{this, "dampingRatio", 0.0, "",
+                              "Damping of the swing relative to the pivot, as a fraction of critical (string friction "
+                              "and air drag, lumped): a free swing decays as exp(-dampingRatio sqrt(g/L) t)",
+                              Check().range(0, 1)};
     Attr<int> substeps{this, "substeps", 50, "", "Pendulum steps per sample", Check().atLeast(1)};
 
     void init(Scene& scene) override;

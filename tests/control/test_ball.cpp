@@ -93,6 +93,37 @@ TEST(RigidBall, FixedPivotSwingsWithTheSmallAnglePeriod) {
     EXPECT_NEAR((ball.position - pivot).norm(), length, 1e-9);
 }
 
+TEST(RigidBall, DampedSwingDecaysAtTheDampingRatio) {
+    // zeta = 0.05, L = 100 mm, 3 degrees: successive maxima of x shrink by exp(-zeta w0 Td),
+    // w0 = sqrt(g / L), Td = 2 pi / (w0 sqrt(1 - zeta^2)) (the damped linear oscillator); the
+    // pivot moving at a constant velocity (a Galilean frame) changes nothing.
+    const double length = 100, mass = 0.05, angle = 3 * M_PI / 180, h = 1e-4, zeta = 0.05;
+    const double w0 = std::sqrt(kGravity.norm() / length), damping = 2 * zeta * w0;
+    const Vec3 pivotVelocity(20, -10, 0);
+    for (const Vec3& velocity : {Vec3::Zero().eval(), pivotVelocity}) {
+        Vec3 pivot(1, 2, 3);
+        BallState ball;
+        ball.position = pivot + length * Vec3(std::sin(angle), 0, -std::cos(angle));
+        ball.velocity = velocity;
+        std::vector<double> maxima;
+        double before = 0, previous = ball.position.x() - pivot.x(), t = 0;
+        while (maxima.size() < 6 && t < 20) {
+            pivot += h * velocity;
+            stepBall(ball, pivot, mass, length, kGravity, h, velocity, damping);
+            t += h;
+            const double x = ball.position.x() - pivot.x();
+            if (previous > before && previous >= x && t > 2 * h) maxima.push_back(previous);
+            before = previous;
+            previous = x;
+        }
+        ASSERT_EQ(maxima.size(), 6u);
+        const double ratio = std::pow(maxima.back() / maxima.front(), 1.0 / 5);
+        const double reference = std::exp(-zeta * w0 * 2 * M_PI / (w0 * std::sqrt(1 - zeta * zeta)));
+        std::printf("damped swing: amplitude ratio per period %.5f, reference %.5f\n", ratio, reference);
+        EXPECT_NEAR(ratio, reference, 0.005);
+    }
+}
+
 TEST(RigidBall, StaticTensionIsTheWeight) {
     // Hanging still below the pivot, the pull on the pivot is m g (mN) at every step.
     const double length = 40, mass = 0.02;

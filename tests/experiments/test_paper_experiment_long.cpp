@@ -10,7 +10,8 @@ using namespace soro::test;
 
 TEST(PaperExperiment, DisturbanceAndTrackingPairsMeetTheAcceptance) {
     // CPCD/OPCD (the ball) and CTC/OTC (the circle): closed loop at least 3x better than open loop
-    // in average error, and below the paper's averages (CPCD 3.23 mm, CTC 1.94 mm).
+    // in average error, below the paper's averages (CPCD 3.23 mm, CTC 1.94 mm), and CPCD below
+    // 0.3 mm over its last 2 s.
     const auto dir = freshDirectory("paper-others");
     const CommandResult r = runSoro("experiment paper --only cpcd,opcd,ctc,otc --jobs 2 --no-figures --output " + dir.string());
     ASSERT_EQ(r.exitCode, 0) << r.output;
@@ -22,6 +23,10 @@ TEST(PaperExperiment, DisturbanceAndTrackingPairsMeetTheAcceptance) {
         EXPECT_GE(o / c, 3.0) << closed;
         EXPECT_LT(c, paper) << closed;
     }
+    // Positioning with the ball: within 3 sigma of the sensor noise over the last 2 s as well.
+    const double lastTwoSeconds = meanAfter(dir / "cpcd.csv", "error_norm", 6.0).first;
+    std::printf("cpcd last 2 s %.3f mm\n", lastTwoSeconds);
+    EXPECT_LT(lastTwoSeconds, 0.3);
     EXPECT_EQ(table.at("cpcd").at("mu"), 0.06);
     EXPECT_EQ(table.at("ctc").at("mu"), 0.12);
     // One period of tracking at T = 30 ms.
