@@ -180,8 +180,8 @@ public:
             solveWithContinuation(x, lambda, constraints.deltaA, sample);
         } else if (stepper_->canReuseFactor()) {
             // Dynamic, one linearized implicit step with the tensions held on the factor held
-            // (refreshed at x_k when refactorEvery / refactorDisplacement say so), then the
-            // correction with that same A (Eq. 9).
+            // (refreshed at x_k when refactorEvery / refactorDisplacement / complianceTolerance say
+            // so), then the correction with that same A (Eq. 9).
             Eigen::VectorXd load = calcExternalForce();
             if (m > 0) load += calcActuatorRows(x).transpose() * lambdaPrev;
             const Eigen::VectorXd xStart = x;
