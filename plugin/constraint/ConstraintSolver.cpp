@@ -311,10 +311,7 @@ private:
     double calcDeformationChangeSinceFactor(const Eigen::VectorXd& x) const {
         if (component_.complianceTolerance.get() <= 0) return 0;
         if (deformationAtFactor_.empty()) return std::numeric_limits<double>::infinity();
-        double largest = 0;
-        for (int e = 0; e < elements_->getNumElements(); ++e)
-            largest = std::max(largest, (elements_->calcDeformationGradient(x, e) - deformationAtFactor_[e]).cwiseAbs().maxCoeff());
-        return largest;
+        return elements_->calcLargestDeformationChange(x, deformationAtFactor_);
     }
     void keepDeformationAtFactor(const Eigen::VectorXd& x) {
         if (component_.complianceTolerance.get() <= 0) return;

@@ -1,6 +1,7 @@
 #include "fem/TetElements.h"
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -80,6 +81,29 @@ Mat3 TetElements::calcDeformationGradient(const Eigen::Ref<const Eigen::VectorXd
     Mat3 Ds;
     for (int a = 0; a < 3; ++a) Ds.col(a) = x.segment<3>(3 * t[a + 1]) - x0;
     return Ds * data_[e].DmInv;
+}
+
+double TetElements::calcLargestDeformationChange(const Eigen::Ref<const Eigen::VectorXd>& x, const std::vector<Mat3>& reference) const {
+    checkSize(x.size(), "calcLargestDeformationChange: x");
+    if (reference.size() != tets_.size()) throw std::invalid_argument("calcLargestDeformationChange: expected one reference per element");
+    const double* X = x.data();
+    double largest = 0;
+    for (size_t e = 0; e < tets_.size(); ++e) {
+        const Tet& t = tets_[e];
+        const Mat3& G = data_[e].DmInv;
+        const Mat3& R = reference[e];
+        double d[3][3];  // d[a] = x_{a+1} - x_0
+        SORO_UNROLL
+        for (int a = 0; a < 3; ++a)
+            SORO_UNROLL
+            for (int i = 0; i < 3; ++i) d[a][i] = X[3 * t[a + 1] + i] - X[3 * t[0] + i];
+        SORO_UNROLL
+        for (int j = 0; j < 3; ++j)
+            SORO_UNROLL
+            for (int i = 0; i < 3; ++i)
+                largest = std::max(largest, std::abs(d[0][i] * G(0, j) + d[1][i] * G(1, j) + d[2][i] * G(2, j) - R(i, j)));
+    }
+    return largest;
 }
 
 void TetElements::addElementForce(int e, const Mat3& P, Eigen::Ref<Eigen::VectorXd> f) const {

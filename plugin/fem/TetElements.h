@@ -45,6 +45,8 @@ public:
     void checkSize(Eigen::Index size, const char* what) const;
     // Deformation gradient F = Ds Dm^-1 of element e at positions x (3n).
     Mat3 calcDeformationGradient(const Eigen::Ref<const Eigen::VectorXd>& x, int e) const;
+    // max_e max_ij |F_e(x) - reference_e| (one reference F per element), in one pass.
+    double calcLargestDeformationChange(const Eigen::Ref<const Eigen::VectorXd>& x, const std::vector<Mat3>& reference) const;
     // f_a += -V0 P g_a for the four nodes of element e.
     void addElementForce(int e, const Mat3& P, Eigen::Ref<Eigen::VectorXd> f) const;
     // K_e = V0 B^T (dP/dF) B (12x12, node-major over getTet(e)), using g_0 = -(g_1+g_2+g_3).

@@ -56,22 +56,32 @@ inline std::pair<double, long> meanAfter(const std::filesystem::path& file, cons
     return {n ? sum / static_cast<double>(n) : NAN, rows};
 }
 
-// Closed loop at least 3x better than open loop in average error, and stable: its error over the
-// last 2 s no larger than over the run. `nominal`: also below the paper's CPC 2.46 mm and within
-// 3 sigma of the sensor noise (0.3 mm) over the last 2 s.
+// Experiment `closed` at least 3x better than `open` in average error, and stable: its error over
+// the last 2 s of its `seconds` of control no larger than over the run. Returns that last-2-s error.
+inline double expectBetterAndStable(const std::filesystem::path& dir, const std::string& closed, const std::string& open,
+                                    double seconds) {
+    const auto table = readTable(dir / "table1.csv");
+    EXPECT_TRUE(table.count(closed) && table.count(open)) << dir;
+    if (!table.count(closed) || !table.count(open)) return NAN;
+    const double c = table.at(closed).at("average_error_mm"), o = table.at(open).at("average_error_mm");
+    const double lastTwoSeconds = meanAfter(dir / (closed + ".csv"), "error_norm", seconds - 2).first;
+    std::printf("%s: %s %.3f mm (last 2 s %.3f), %s %.3f mm (x%.1f)\n", dir.filename().c_str(), closed.c_str(), c, lastTwoSeconds,
+                open.c_str(), o, o / c);
+    EXPECT_GE(o / c, 3.0) << dir << " " << closed;
+    EXPECT_LE(lastTwoSeconds, c) << dir << " " << closed;
+    return lastTwoSeconds;
+}
+
+// The positioning pair: expectBetterAndStable with the scenes' gains. `nominal`: also below the
+// paper's CPC 2.46 mm and within 3 sigma of the sensor noise (0.3 mm) over the last 2 s.
 inline void expectPairAccepted(const std::filesystem::path& dir, bool nominal) {
+    const double lastTwoSeconds = expectBetterAndStable(dir, "cpc", "opc", 8.0);
     const auto table = readTable(dir / "table1.csv");
     ASSERT_TRUE(table.count("cpc") && table.count("opc")) << dir;
-    const double closed = table.at("cpc").at("average_error_mm"), open = table.at("opc").at("average_error_mm");
-    const double lastTwoSeconds = meanAfter(dir / "cpc.csv", "error_norm", 6.0).first;
-    std::printf("%s: CPC %.3f mm (last 2 s %.3f), OPC %.3f mm (x%.1f)\n", dir.filename().c_str(), closed, lastTwoSeconds, open,
-                open / closed);
-    EXPECT_GE(open / closed, 3.0) << dir;
-    EXPECT_LE(lastTwoSeconds, closed) << dir;
     EXPECT_EQ(table.at("cpc").at("mu"), 0.12);
     EXPECT_EQ(table.at("opc").at("mu"), 0.5);
     if (!nominal) return;
-    EXPECT_LT(closed, 2.46) << dir;
+    EXPECT_LT(table.at("cpc").at("average_error_mm"), 2.46) << dir;
     EXPECT_LT(lastTwoSeconds, 0.3) << dir;
 }
 

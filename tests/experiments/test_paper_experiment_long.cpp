@@ -1,7 +1,7 @@
 // The longer runs of `soro experiment paper` (label "long", outside the default CI run; about
-// 20 min on 2 cores): the disturbance and tracking pairs against the acceptance of the control
-// issue, and the closed loop stable and 3x better under other plant stiffnesses (E -30% and +30%
-// of the observer's).
+// 25 min on 2 cores): the disturbance and tracking pairs against the acceptance of the control
+// issue, and the closed loop stable and 3x better under other plant stiffnesses (positioning at
+// E -30% and +30% of the observer's; the other pairs at +30%).
 #include "ExperimentTestUtil.h"
 
 #include <tuple>
@@ -43,4 +43,16 @@ TEST(PaperExperiment, ClosedLoopStaysBetterForPlantStiffnessErrors) {
         ASSERT_EQ(r.exitCode, 0) << r.output;
         expectPairAccepted(dir, false);
     }
+}
+
+TEST(PaperExperiment, DisturbanceAndTrackingPairsStayBetterForAStifferPlant) {
+    // Plant E = 234 kPa (+30%): CPCD/OPCD and CTC/OTC, closed loop 3x better and stable. At -30%
+    // (126 kPa) their goals are outside the softer plant's workspace (docs/control.md: stable,
+    // saturated, 2.9x and 1.5x): not asserted, reported as not done.
+    const auto dir = freshDirectory("paper-others-E234");
+    const CommandResult r = runSoro("experiment paper --only cpcd,opcd,ctc,otc --jobs 2 --no-figures --output " + dir.string() +
+                                    " --set Plant/fem.youngModulus=234");
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    expectBetterAndStable(dir, "cpcd", "opcd", 8.0);
+    expectBetterAndStable(dir, "ctc", "otc", 10 * M_PI);
 }

@@ -153,6 +153,34 @@ TEST(ForceFields, OtherModelsStayFiniteWhenInvertedOrCollapsed) {
         }
 }
 
+TEST(TetElements, LargestDeformationChange) {
+    // A homogeneous map x = A X + t has F = A in every element: against F = I the change is
+    // max |A - I| exactly (to round-off); at a random state it equals the largest entry of
+    // F_e - reference_e computed element by element with calcDeformationGradient.
+    Fixture fx;
+    Mat3 A;
+    A << 1.1, 0.2, -0.05, 0.0, 0.9, 0.3, 0.1, -0.25, 1.2;
+    const std::vector<Mat3> identity(fx.elements.getNumElements(), Mat3::Identity());
+    EXPECT_NEAR(fx.elements.calcLargestDeformationChange(transform(fx.X, A, Vec3(1, 2, 3)), identity),
+                (A - Mat3::Identity()).cwiseAbs().maxCoeff(), 1e-13);
+    EXPECT_LT(fx.elements.calcLargestDeformationChange(fx.X, identity), 1e-14);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> jitter(-0.2, 0.2);
+    Eigen::VectorXd x = fx.X, y = fx.X;
+    for (Eigen::Index i = 0; i < x.size(); ++i) {
+        x[i] += jitter(rng);
+        y[i] += jitter(rng);
+    }
+    std::vector<Mat3> reference;
+    double expected = 0;
+    for (int e = 0; e < fx.elements.getNumElements(); ++e) {
+        reference.push_back(fx.elements.calcDeformationGradient(y, e));
+        expected = std::max(expected, (fx.elements.calcDeformationGradient(x, e) - reference.back()).cwiseAbs().maxCoeff());
+    }
+    EXPECT_NEAR(fx.elements.calcLargestDeformationChange(x, reference), expected, 1e-14 * expected);
+    EXPECT_THROW(fx.elements.calcLargestDeformationChange(x, std::vector<Mat3>(1)), std::invalid_argument);
+}
+
 TEST(ForceFields, LargeFallsBackToPolarWhereItsEdgeFrameDegenerates) {
     // Large takes its frame from the first edge and face; with the first edge collapsed (node 1 on
     // node 0) or the first face flat (node 2 on the line of nodes 0-1) it uses the polar rotation,
