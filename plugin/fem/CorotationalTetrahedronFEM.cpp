@@ -469,10 +469,7 @@ void CorotationalTetrahedronFEM::addForce(const Eigen::Ref<const Eigen::VectorXd
         const Tet& t = el.getTet(e);
         const LargeRest& r = largeRest_[e];
         double d[3][3];  // d[a] = x_{a+1} - x_0
-        SORO_UNROLL
-        for (int a = 0; a < 3; ++a)
-            SORO_UNROLL
-            for (int i = 0; i < 3; ++i) d[a][i] = X[3 * t[a + 1] + i] - X[3 * t[0] + i];
+        loadEdgeVectors(X, t, d);
         const double n[3] = {d[0][1] * d[1][2] - d[0][2] * d[1][1], d[0][2] * d[1][0] - d[0][0] * d[1][2],
                              d[0][0] * d[1][1] - d[0][1] * d[1][0]};
         const double e1Sq = d[0][0] * d[0][0] + d[0][1] * d[0][1] + d[0][2] * d[0][2];

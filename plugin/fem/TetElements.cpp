@@ -93,10 +93,7 @@ double TetElements::calcLargestDeformationChange(const Eigen::Ref<const Eigen::V
         const Mat3& G = data_[e].DmInv;
         const Mat3& R = reference[e];
         double d[3][3];  // d[a] = x_{a+1} - x_0
-        SORO_UNROLL
-        for (int a = 0; a < 3; ++a)
-            SORO_UNROLL
-            for (int i = 0; i < 3; ++i) d[a][i] = X[3 * t[a + 1] + i] - X[3 * t[0] + i];
+        loadEdgeVectors(X, t, d);
         SORO_UNROLL
         for (int j = 0; j < 3; ++j)
             SORO_UNROLL

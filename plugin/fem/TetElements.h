@@ -24,6 +24,13 @@ struct TetRest {
     double volume = 0;  // V0 (mm^3)
 };
 
+// The edge vectors d[a] = x_{a+1} - x_0 of tetrahedron t at positions X (flat 3n), for the
+// kernels that work on raw arrays (the columns of Ds).
+inline void loadEdgeVectors(const double* X, const Tet& t, double (&d)[3][3]) {
+    for (int a = 0; a < 3; ++a)
+        for (int i = 0; i < 3; ++i) d[a][i] = X[3 * t[a + 1] + i] - X[3 * t[0] + i];
+}
+
 class TetElements {
 public:
     // Throws std::invalid_argument if a node index is out of range or an element is degenerate or
