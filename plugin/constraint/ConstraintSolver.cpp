@@ -185,8 +185,8 @@ public:
             Eigen::VectorXd load = calcExternalForce();
             if (m > 0) load += calcActuatorRows(x).transpose() * lambdaPrev;
             const Eigen::VectorXd xStart = x;
-            const double motion = calcMotionSinceFactor(x), strain = calcDeformationChangeSinceFactor(x);
-            if (needsRefactor(motion, strain)) {
+            const double strain = calcDeformationChangeSinceFactor(x);
+            if (needsRefactor(x, strain)) {
                 // complianceTolerance without the point compliance: the held and the new factor's
                 // W_ea at the rows of x_k (two m-column solves, at refreshes only).
                 const bool measureByRows = component_.complianceTolerance.get() > 0 && !usesPointCompliance() && xRefactored_.size();
@@ -194,15 +194,12 @@ public:
                     PhaseTimer timer(space_.timing.compliance);
                     return Eigen::MatrixXd(calcEffectorRows(x) * stepper_->updLastFactor().solve(Eigen::MatrixXd(calcActuatorRows(x).transpose())));
                 };
-                if (measureByRows) heldWea_ = calcWea();
+                const Eigen::MatrixXd heldWea = measureByRows ? calcWea() : Eigen::MatrixXd();
                 {
                     PhaseTimer timer(space_.timing.factorization);
                     stepper_->refactorAt(x);
                 }
-                if (measureByRows) {
-                    const Eigen::MatrixXd W = calcWea();
-                    factorJump_ = W.norm() > 0 ? (W - heldWea_).norm() / W.norm() : std::numeric_limits<double>::quiet_NaN();
-                }
+                if (measureByRows) factorJump_ = relativeDifference(heldWea, calcWea());
                 xRefactored_ = x;
                 keepDeformationAtFactor(x);
                 samplesOnFactor_ = 0;
@@ -295,9 +292,11 @@ private:
     Eigen::VectorXd externalLoad_;  // setExternalLoad (3n, mN); empty: none
     bool hold_ = false;             // setHold
 
-    // Factor reuse: the largest node motion since the held factor was made (mm; infinite if none).
+    // ||A - B||_F / ||B||_F, how far A is from B (not finite when B is zero).
+    static double relativeDifference(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) { return (A - B).norm() / B.norm(); }
+
+    // Factor reuse: the largest node motion since the held factor was made (mm).
     double calcMotionSinceFactor(const Eigen::VectorXd& x) const {
-        if (xRefactored_.size() != x.size()) return std::numeric_limits<double>::infinity();
         double largest = 0;
         for (Eigen::Index i = 0; i + 2 < x.size(); i += 3)
             largest = std::max(largest, (x.segment<3>(i) - xRefactored_.segment<3>(i)).squaredNorm());
@@ -323,12 +322,12 @@ private:
         for (int e = 0; e < elements_->getNumElements(); ++e) deformationAtFactor_[e] = elements_->calcDeformationGradient(x, e);
     }
 
-    // Factor reuse: refactor before this sample's step, the nodes having moved this much and the
-    // elements' deformation gradients changed this much?
-    bool needsRefactor(double motion, double deformationChange) const {
-        if (!std::isfinite(motion) || samplesOnFactor_ >= component_.refactorEvery.get()) return true;
+    // Factor reuse: refactor before this sample's step from x, the elements' deformation
+    // gradients having changed this much?
+    bool needsRefactor(const Eigen::VectorXd& x, double deformationChange) const {
+        if (xRefactored_.size() != x.size() || samplesOnFactor_ >= component_.refactorEvery.get()) return true;
         const double limit = component_.refactorDisplacement.get();
-        if (limit > 0 && motion > limit) return true;
+        if (limit > 0 && calcMotionSinceFactor(x) > limit) return true;
         return component_.complianceTolerance.get() > 0 && deformationChange > allowedChange_;
     }
 
@@ -426,10 +425,11 @@ private:
             calcPointRows(x, ha, he);
         }
         PhaseTimer timer(space_.timing.compliance);
+        Eigen::MatrixXd heldWea;  // the held factor's W_ea at this refresh's rows
         if (space_.refactored || !held_.valid) {
             // complianceTolerance: how far the held W_ea had drifted, at this sample's rows.
             factorJump_ = std::numeric_limits<double>::quiet_NaN();
-            if (held_.valid) heldWea_ = he * (held_.C * ha.transpose());
+            if (held_.valid) heldWea = he * (held_.C * ha.transpose());
             held_.Z = stepper_->updOperatorFactor(x).solve(held_.Jt);
             held_.C = held_.Jt.transpose() * held_.Z;
             held_.C = 0.5 * (held_.C + held_.C.transpose()).eval();  // symmetric to round-off
@@ -438,8 +438,7 @@ private:
         const Eigen::MatrixXd ChaT = held_.C * ha.transpose();
         space_.Waa = ha * ChaT;
         space_.Wea = he * ChaT;
-        if (space_.refactored && heldWea_.size() == space_.Wea.size() && space_.Wea.norm() > 0)
-            factorJump_ = (space_.Wea - heldWea_).norm() / space_.Wea.norm();
+        if (space_.refactored && heldWea.size()) factorJump_ = relativeDifference(heldWea, space_.Wea);
         space_.deltaAFree = calcShortening(x);
         space_.deltaEFree = calcEffectorValues(x);
         return ha;
@@ -451,7 +450,7 @@ private:
         fem::CholmodSolver& exact = checkStepper_->updOperatorFactor(xStart);
         const Eigen::MatrixXd Y = exact.solve(Eigen::MatrixXd(calcActuatorRows(xFree).transpose()));
         const Eigen::MatrixXd W = calcEffectorRows(xFree) * Y;
-        return (space_.Wea - W).norm() / W.norm();
+        return relativeDifference(space_.Wea, W);
     }
 
     // Rows, operator factor and compliance at x (Eq. 4-5): Y = A^-1 H_a^T (returned), W_aa, W_ea,
@@ -744,8 +743,7 @@ private:
     std::unique_ptr<fem::TetElements> elements_;     // complianceTolerance: the body's elements,
     std::vector<fem::Mat3> deformationAtFactor_;     // their F where the held factor was made,
     double allowedChange_ = 0;                       // and the change of F allowed on it
-    Eigen::MatrixXd heldWea_;                        // the held factor's W_ea at a refresh
-    double factorJump_ = std::numeric_limits<double>::quiet_NaN();  // |W_ea - heldWea_| / |W_ea| there
+    double factorJump_ = std::numeric_limits<double>::quiet_NaN();  // at a refresh: |W_ea,held - W_ea| / |W_ea|
     PointCompliance held_;                           // and its compliance on the constraint points
     long sampleIndex_ = 0;
     std::vector<ActuatorCommand> commands_;

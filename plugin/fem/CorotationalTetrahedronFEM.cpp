@@ -439,6 +439,7 @@ CorotationalTetrahedronFEM::CorotationalTetrahedronFEM(TetElements elements, std
         restFrame_[e] = edgeFrame<double>(Dm.col(0), Dm.col(1));
         const Mat3 U0inv = inverseUpperTriangular(restFrame_[e].transpose() * Dm);
         LargeRest& r = largeRest_[e];
+        // |e1| > 1e-9 |d1| and |e1 x e2| > 1e-9 |d1 x d2|, compared squared (no square roots)
         r = {{U0inv(0, 0), U0inv(0, 1), U0inv(0, 2), U0inv(1, 1), U0inv(1, 2), U0inv(2, 2)},
              el.getRest(e).volume,
              1e-18 * Dm.col(0).squaredNorm(),
@@ -539,12 +540,11 @@ CorotationalTetrahedronFEM::CorotationalTetrahedronFEM(const Eigen::VectorXd& re
 
 bool CorotationalTetrahedronFEM::useEdgeFrame(int e, const Mat3& F) const {
     if (method_ != Method::Large) return false;
-    // Edge frame defined: |e1| and |e1 x e2| not collapsed relative to rest
+    // Edge frame defined: |e1| and |e1 x e2| not collapsed relative to rest (the bounds of
+    // largeRest_, which addForce applies to the edges directly)
     const Mat3& Dm = getElements().getRest(e).Dm;
     const Vec3 e1 = F * Dm.col(0), e2 = F * Dm.col(1);
-    // |e1| > 1e-9 |d1| and |e1 x e2| > 1e-9 |d1 x d2|, compared squared (no square roots)
-    return e1.squaredNorm() > 1e-18 * Dm.col(0).squaredNorm() &&
-           e1.cross(e2).squaredNorm() > 1e-18 * Dm.col(0).cross(Dm.col(1)).squaredNorm();
+    return e1.squaredNorm() > largeRest_[e].e1Min2 && e1.cross(e2).squaredNorm() > largeRest_[e].nMin2;
 }
 
 Mat3 CorotationalTetrahedronFEM::calcElementRotation(int e, const Mat3& F) const {

@@ -88,7 +88,8 @@ private:
     Method method_;
     std::vector<Mat3> restFrame_;                   // Q0 per element (Large)
     // Large, per element for addForce: U0^-1 (upper triangular, Dm = Q0 U0) as (11, 12, 13, 22,
-    // 23, 33), V0, and the squared |e1|, |e1 x e2| below which the edge frame is degenerate.
+    // 23, 33), V0, and the squared |e1|, |e1 x e2| below which the edge frame is degenerate
+    // (useEdgeFrame and addForce).
     struct LargeRest {
         double U0inv[6];
         double volume, e1Min2, nMin2;
