@@ -27,7 +27,8 @@
 // and Y = A^-1 H_a^T use the factor held, so W is that of A at the last refresh with the rows of
 // the current sample (the paper's assumption: W constant between samples). complianceTolerance
 // chooses the refreshes from the drift of W_ea itself: at each factorization the held point
-// compliance and the new one give the relative change of W_ea at that sample's rows, which,
+// compliance and the new one (or, with heldCompliance=solve, two solves at the rows of x_k) give
+// the relative change of W_ea at that sample's rows, which,
 // divided by the largest change of an element's deformation gradient since the held factor
 // (rotations and strains: what A depends on), is the drift rate; the next factorization comes
 // when rate x change would reach 0.8 x the tolerance (the change allowed at most doubling from one
@@ -80,8 +81,9 @@ public:
                                      "With refactorEvery > 1: refactor as well before the held W_ea is expected to differ from "
                                      "the exact one by more than this (relative, Frobenius): each factorization measures the "
                                      "change of W_ea it made per unit of the largest change of an element's deformation "
-                                     "gradient since the last one, which sets the change allowed until the next (uses the "
-                                     "point compliance; 0: no such test)",
+                                     "gradient since the last one, which sets the change allowed until the next (free with the "
+                                     "point compliance, two m-column solves per factorization with heldCompliance=solve; 0: no "
+                                     "such test)",
                                      Check().range(0, 1)};
     Attr<std::string> heldCompliance{this, "heldCompliance", "auto", "",
                                      "With refactorEvery > 1, how W uses the held factor: points (A^-1 on the constraint points, "
