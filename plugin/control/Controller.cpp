@@ -55,6 +55,10 @@ void Controller::addToSystem(SystemBuilder&) {
         if (g->getPointCount() != points)
             fail(goal, g->describe() + " gives " + std::to_string(g->getPointCount()) + " positions, but " + solver_->describe() + " has " +
                            std::to_string(points) + " effector points");
+        // A start window lies before the first control sample, within the run.
+        if (g->isRelativeToStart() && g->startWindow.get() > startTime.get() + 1e-9 * getNode()->getDt())
+            fail(goal, g->describe() + " averages its origin over startWindow " + formatValue(g->startWindow.get()) +
+                           " s, longer than the time before control starts (startTime " + formatValue(startTime.get()) + " s)");
     }
     // The sensor measures the observer's effector rows; the plant has the observer's cables.
     if (const EffectorSensor* s = sensor.get()) {
@@ -98,7 +102,7 @@ std::unique_ptr<MeasurementSource> Controller::makeMeasurementSource(const RunCo
     return std::make_unique<ObserverAsPlant>();
 }
 
-Eigen::VectorXd Controller::calcGoalRows(double time, const ConstraintSpace& space) const {
+Eigen::VectorXd Controller::calcGoalRows(double time, const ConstraintSpace& space, const Eigen::VectorXd& startRows) const {
     const Goal* g = goal.get();
     if (!g) return space.effectorGoal;
     // Each effector's points in turn, through its used directions (as PositionEffector's rows).
@@ -113,6 +117,8 @@ Eigen::VectorXd Controller::calcGoalRows(double time, const ConstraintSpace& spa
         for (size_t k = 0; k < e->getSelectedPoints().size(); ++k, ++point)
             for (const Vec3& d : used) rows[row++] = d.dot(positions.at(point));
     }
+    // Offsets from the start: the rows are linear in the positions, so y_d = y_0 + rows(p).
+    if (g->isRelativeToStart()) rows += startRows;
     return rows;
 }
 
@@ -124,6 +130,11 @@ ControllerTask::ControllerTask(const Controller& component, const RunContext& co
       law_(component.makeLaw()),
       measurement_(component.makeMeasurementSource(context)),
       plant_(component.plant.get() ? component.plant->makeCommandSink(context) : nullptr) {}
+
+void ControllerTask::addToStart(const Eigen::VectorXd& rows) {
+    if (startCount_++ == 0) startSum_ = rows;
+    else startSum_ += rows;
+}
 
 void ControllerTask::atSample(const SampleInfo& sample, SimTK::State&) {
     if (!solverTask_) {
@@ -137,8 +148,13 @@ void ControllerTask::atSample(const SampleInfo& sample, SimTK::State&) {
     }
     // Between control samples the observer holds (it solves at the control samples only).
     solverTask_->setHold(!component_.isControlSample(sample.index + 1));
-    if (!component_.isControlSample(sample.index)) return;
     const ConstraintSpace& space = solverTask_->getConstraintSpace();
+    // The start window of an origin="start" goal: its samples before the first control sample.
+    const Goal* goal = component_.goal.get();
+    const long startWindow = goal && goal->isRelativeToStart() ? std::lround(goal->startWindow.get() / component_.getNode()->getDt()) : 0;
+    const long first = component_.getFirstSample();
+    if (sample.index < first && sample.index >= first - startWindow) addToStart(measurement_->measure(sample, space).rows);
+    if (!component_.isControlSample(sample.index)) return;
     const std::vector<ActuatorLimits>& limits = component_.getLimits();
     const int m = static_cast<int>(limits.size());
 
@@ -151,7 +167,11 @@ void ControllerTask::atSample(const SampleInfo& sample, SimTK::State&) {
         throw std::runtime_error(component_.describe() + ": " + measurement_->describe() + " gave " + std::to_string(measured.rows.size()) +
                                  " effector rows, expected " + std::to_string(space.deltaE.size()));
     out.measured = measured.rows;
-    out.goal = goalOverride_ ? *goalOverride_ : component_.calcGoalRows(sample.time, space);
+    if (startRows_.size() == 0) {
+        addToStart(measured.rows);
+        startRows_ = startSum_ / static_cast<double>(startCount_);
+    }
+    out.goal = goalOverride_ ? *goalOverride_ : component_.calcGoalRows(sample.time, space, startRows_);
     if (out.goal.size() != space.deltaE.size())
         throw std::runtime_error(component_.describe() + ": the run-time goal has " + std::to_string(out.goal.size()) +
                                  " rows, the effectors " + std::to_string(space.deltaE.size()));

@@ -127,8 +127,9 @@ public:
 
     const ConstraintSolver& getSolver() const { return *solver_; }
     // y_d(t) as effector rows (the goal's points through each PositionEffector's used directions),
-    // or the solver's effectorGoal rows without a goal link.
-    Eigen::VectorXd calcGoalRows(double time, const ConstraintSpace& space) const;
+    // or the solver's effectorGoal rows without a goal link. `startRows` is y_0, the measurement at
+    // the first control sample, added to a goal with origin="start".
+    Eigen::VectorXd calcGoalRows(double time, const ConstraintSpace& space, const Eigen::VectorXd& startRows) const;
     const std::vector<ActuatorLimits>& getLimits() const { return limits_; }
 
 private:
@@ -175,6 +176,8 @@ public:
     void setPaused(bool paused) { paused_ = paused; }
 
 private:
+    void addToStart(const Eigen::VectorXd& rows);
+
     const Controller& component_;
     const RunContext& context_;
     ConstraintSolverTask* solverTask_ = nullptr;  // found at the first sample
@@ -184,6 +187,9 @@ private:
     std::vector<ControlSample> history_;
     ControlStatistics statistics_;
     std::optional<Eigen::VectorXd> goalOverride_;
+    Eigen::VectorXd startRows_;  // y_0: the origin of origin="start" goals, set at the first control sample
+    Eigen::VectorXd startSum_;   // the sum of the measurements of the goal's startWindow so far
+    long startCount_ = 0;
     bool paused_ = false;
 };
 

@@ -316,6 +316,32 @@ TEST(SimulatedRobot, BadInput) {
     }
 }
 
+// ---- A goal relative to the start, its origin averaged over a window ----
+
+TEST(SimulatedRobot, StartWindowAveragesTheMeasurementsBeforeControl) {
+    // The dynamic plant falls under gravity from t = 0 and still moves when control starts
+    // (t = 0.1 s, sample 10); with startWindow 0.05 s the origin is the mean of the measurements
+    // (sigma 0: the plant's true rows) at samples 5 ... 10, recorded by the run itself.
+    const std::string controller = R"(<EffectorGoal name="goal" origin="start" startWindow="0.05" position="0 0.5 -0.2"/>)"
+                                   R"(<ObserverClosedLoopController name="controller" mu="0.5" startTime="0.1" goal="@goal" )"
+                                   R"(plant="@/Plant/servos" sensor="@/Plant/mocap"/>)";
+    RobotRun run(robotScene(controller, dynamicSameBody(), "100 5 5", 0.01, "0 0 -9810"), 12);
+    ASSERT_GE(run.truth.size(), 11u);
+    Eigen::VectorXd mean = Eigen::VectorXd::Zero(3);
+    for (size_t k = 5; k <= 10; ++k) mean += run.truth[k] / 6.0;
+    EXPECT_GT((run.truth[10] - run.truth[5]).norm(), 1e-2);  // the plant moves within the window
+    const ControlSample& first = run.controller().getHistory().front();
+    EXPECT_EQ(first.sample, 10);
+    EXPECT_LT((first.goal - (mean + Eigen::Vector3d(0, 0.5, -0.2))).norm(), 1e-12) << first.goal.transpose() << " vs " << mean.transpose();
+    // The same origin at the next samples.
+    EXPECT_LT((run.controller().getLast().goal - first.goal).norm(), 1e-15);
+
+    // A window longer than the time before control starts is an error at the goal link.
+    std::string tooLong = robotScene(controller, dynamicSameBody(), "100 5 5", 0.01, "0 0 -9810");
+    tooLong.replace(tooLong.find(R"(startWindow="0.05")"), 18, R"(startWindow="0.2")");
+    expectSceneErrorAt(tooLong, "goal=", "averages its origin over startWindow 0.2 s, longer than the time before control starts (startTime 0.1 s)");
+}
+
 // ---- Servo calibration: a plant tensioned by force before control starts ----
 
 TEST(SimulatedRobot, ServosFollowTheModelsIncrementsFromTheirOwnZero) {

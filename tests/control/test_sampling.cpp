@@ -63,6 +63,39 @@ TEST(ControlSampling, StartTimeHoldsTheInitialTensions) {
     EXPECT_LT(std::abs(h[5].errorNorm / h[4].errorNorm - 0.5), std::abs(h[1].errorNorm / h[0].errorNorm - 0.5));
 }
 
+TEST(ControlSampling, GoalsRelativeToTheStartAreOffsetsFromTheFirstMeasurement) {
+    // The tip where control starts (t = 0.05 s, cables held at 3 mN since t = 0), solved by the
+    // observer of a run that stops there; then goals with origin="start" are offsets from it.
+    const std::string held = R"(minForce="-1e9" initialForce="3")";
+    ControlRun rest(controlBeam(threeCables(), R"(<ObserverClosedLoopController name="controller" mu="0.5" startTime="0.05"/>)", held), 5);
+    const Eigen::VectorXd start = rest.space().deltaE;
+    ASSERT_GT((start - Eigen::Vector3d(100, 5, 5)).norm(), 1e-2) << start.transpose();  // the tensions moved the tip
+
+    // A fixed offset: the loop ends at start + offset.
+    const Eigen::Vector3d offset(0, 0.03, -0.04);
+    ControlRun fixed(controlBeam(threeCables(),
+                                 R"(<EffectorGoal name="goal" origin="start" position="0 0.03 -0.04"/>)"
+                                 R"(<ObserverClosedLoopController name="controller" mu="0.8" startTime="0.05" goal="@goal"/>)",
+                                 held),
+                     40);
+    const auto& h = fixed.controller().getHistory();
+    EXPECT_LT((h.front().measured - start).norm(), 1e-12);
+    EXPECT_LT((h.front().goal - (start + offset)).norm(), 1e-12);
+    EXPECT_LT((fixed.space().deltaE - (start + offset)).norm(), 1e-8);
+
+    // A circle about the start: centre and points move by the start position.
+    ControlRun circle(controlBeam(threeCables(),
+                                  R"(<CircleTrajectory name="goal" origin="start" center="0 0 0.01" radius="0.02" period="1" plane="yz"/>)"
+                                  R"(<ObserverClosedLoopController name="controller" mu="0.8" startTime="0.05" goal="@goal"/>)",
+                                  held),
+                      10);
+    for (const ControlSample& s : circle.controller().getHistory()) {
+        const double theta = 2 * M_PI * s.time;
+        const Eigen::Vector3d expected = start + Eigen::Vector3d(0, 0.02 * std::cos(theta), 0.01 + 0.02 * std::sin(theta));
+        EXPECT_LT((s.goal - expected).norm(), 1e-12) << s.time;
+    }
+}
+
 TEST(ControlSampling, BadPeriods) {
     auto expect = [](const std::string& controller, const std::string& fragment) {
         expectSceneErrorAt(controlBeam(fourCables(), controller, kTwoSided), "period=", fragment);
