@@ -142,6 +142,15 @@ public:
                                         std::to_string(component_.getSolver().getExternalForce().size()) + " DOFs");
         externalLoad_ = f;
     }
+    void setPointMasses(const std::vector<fem::PointMass>& masses) override {
+        try {
+            stepper_->setPointMasses(masses);
+            if (checkStepper_) checkStepper_->setPointMasses(masses);
+        } catch (const std::exception& e) {
+            throw std::runtime_error(component_.describe() + ": " + e.what());
+        }
+        xRefactored_.resize(0);  // a held factor has not the new inertia
+    }
     void setHold(bool hold) override { hold_ = hold; }
 
     void atSample(const SampleInfo& sample, SimTK::State& state) override {

@@ -126,6 +126,10 @@ public:
     // (until changed), for loads that vary during a run (control/RigidBallDisturbance.h). Zero
     // at the start of a run.
     virtual void setExternalLoad(const Eigen::VectorXd& f) = 0;
+    // Point masses moving with points of the body (fem::PointMass), added to the body's inertia
+    // from the next sample on (a held factor is refreshed). Throws std::runtime_error naming the
+    // solver when its body is quasi-static or a mass is invalid.
+    virtual void setPointMasses(const std::vector<fem::PointMass>& masses) = 0;
     // true: from the next sample on (until set false) the solver leaves its body and constraint
     // space as they are: a quasi-static observer sampled at a controller's period, longer than
     // the scene's dt (control/Controller.h). Commands set meanwhile wait for the next solve.

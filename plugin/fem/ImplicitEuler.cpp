@@ -2,6 +2,10 @@
 
 #include "fem/TetForceField.h"
 
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
 namespace soro::fem {
 
 ImplicitEuler::ImplicitEuler(const SoftBodyModel& model, ImplicitEulerSettings settings)
@@ -33,11 +37,45 @@ double ImplicitEuler::calcTotalEnergy(const Eigen::VectorXd& x, const Eigen::Vec
     return 0.5 * v.dot(applyMass(v)) + model_.calcStrainEnergy(x) - fext.dot(x);
 }
 
+void ImplicitEuler::setPointMasses(std::vector<PointMass> masses) {
+    for (const PointMass& p : masses) {
+        if (!(p.mass >= 0)) throw std::invalid_argument("a point mass must be >= 0 kg, got " + std::to_string(p.mass));
+        if (!(std::abs(p.direction.norm() - 1) < 1e-9)) throw std::invalid_argument("a point mass's direction must be a unit vector");
+        for (int node : p.nodes) {
+            if (node < 0 || 3 * node + 2 >= A_.size()) throw std::invalid_argument("a point mass's node " + std::to_string(node) + " is out of range");
+            for (int axis = 0; axis < 3; ++axis)
+                if (A_.isFixed(3 * node + axis))
+                    throw std::invalid_argument("a point mass's node " + std::to_string(node) + " is fixed: the mass would not move with the point");
+        }
+    }
+    pointMasses_ = std::move(masses);
+    factoredAt_.resize(0);
+}
+
+Eigen::VectorXd ImplicitEuler::applyPointMasses(const Eigen::VectorXd& u) const {
+    // M_p u = m w_a d (d . sum_b w_b u_b) on each node a.
+    Eigen::VectorXd out = Eigen::VectorXd::Zero(u.size());
+    for (const PointMass& p : pointMasses_) {
+        Vec3 pointMotion = Vec3::Zero();
+        for (int a = 0; a < 4; ++a) pointMotion += p.weights[a] * u.segment<3>(3 * p.nodes[a]);
+        const Vec3 force = p.mass * p.direction.dot(pointMotion) * p.direction;
+        for (int a = 0; a < 4; ++a) out.segment<3>(3 * p.nodes[a]) += p.weights[a] * force;
+    }
+    return out;
+}
+
 void ImplicitEuler::addMassAndDamping(double h) {
     const double massFactor = 1.0 / (h * h) + settings_.rayleighMass / h, stiffnessFactor = 1.0 + settings_.rayleighStiffness / h;
     A_.scale(stiffnessFactor);
     if (consistentMass_) A_.addScaled(massFactor, *consistentMass_);
     else A_.addDiagonal(model_.lumpedMass, massFactor);
+    for (const PointMass& p : pointMasses_) {
+        const Mat3 dd = p.mass / (h * h) * p.direction * p.direction.transpose();
+        Mat12 block;
+        for (int a = 0; a < 4; ++a)
+            for (int b = 0; b < 4; ++b) block.block<3, 3>(3 * a, 3 * b) = p.weights[a] * p.weights[b] * dd;
+        A_.addElementMatrix(p.nodes, block);
+    }
 }
 
 void ImplicitEuler::calcInternalForce(const Eigen::VectorXd& x, Eigen::VectorXd& f) const {
@@ -69,6 +107,7 @@ void ImplicitEuler::stepWithHeldFactor(Eigen::VectorXd& x, Eigen::VectorXd& v, c
         throw NewtonError(std::string("implicit Euler: ") + e.what(), {});
     }
     R += f + applyMass(v) / h;
+    if (!pointMasses_.empty()) R += applyPointMasses(v) / h;
     model_.zeroFixed(R);
     const Eigen::VectorXd dx = solver_.solve(R);
     v = dx / h;
@@ -91,6 +130,7 @@ void ImplicitEuler::step(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::Ve
             Eigen::VectorXd u = xNew - x;
             Eigen::VectorXd Ku = A_.getUpperView().selfadjointView<Eigen::Upper>() * u;
             R = fext + f - (beta / h) * Ku - applyMass(massFactor * u - v / h);
+            if (!pointMasses_.empty()) R -= applyPointMasses(u / (h * h) - v / h);
             model_.zeroFixed(R);
             report.residualHistory.push_back(R.norm());
             if (iteration > 1 && R.norm() <= settings_.residualTolerance * scale) break;

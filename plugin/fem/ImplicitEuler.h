@@ -17,6 +17,19 @@
 
 namespace soro::fem {
 
+// A mass m that moves with a point of the body in one direction d only: the inertia along a taut
+// string of a ball hanging from the point (control/RigidBallDisturbance.h, implicit coupling).
+// The point is p = sum_a w_a x_{n_a} (a barycentric embedding), so the mass adds
+//   M_p = m (w w^T) (x) (d d^T)   (12 x 12, on the 4 nodes)
+// to M in the step's inertia: A += M_p / h^2 and R -= M_p ((x - x_n)/h^2 - v_n/h) (no Rayleigh
+// damping on it). The energy of calcTotalEnergy leaves it out.
+struct PointMass {
+    Tet nodes{};
+    Eigen::Vector4d weights = Eigen::Vector4d::Zero();
+    Vec3 direction = Vec3::UnitZ();  // unit
+    double mass = 0;                 // kg
+};
+
 struct ImplicitEulerSettings {
     double rayleighMass = 0.0;       // alpha, 1/s
     double rayleighStiffness = 0.0;  // beta, s
@@ -44,6 +57,10 @@ public:
     // With the factor of A(x_n) this is the step of newtonIterations = 1. Throws NewtonError if an
     // element is undefined at x_n, std::logic_error if nothing was factored.
     void stepWithHeldFactor(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& externalForce, double h);
+    // Point masses added to M from the next step or factorAt on (replacing earlier ones).
+    // Throws std::invalid_argument for a node out of range, a fixed DOF among the nodes', a mass
+    // < 0 or a direction that is not a unit vector.
+    void setPointMasses(std::vector<PointMass> masses);
     // The factor of the last A (by step or factorAt).
     CholmodSolver& updFactor() { return solver_; }
     SparseAssembler& updMatrix() { return A_; }
@@ -51,6 +68,8 @@ public:
 private:
     // A_ = (1/h^2 + alpha/h) M + (1 + beta/h) K, K already assembled in A_.
     void addMassAndDamping(double h);
+    // sum over the point masses of M_p u (3n).
+    Eigen::VectorXd applyPointMasses(const Eigen::VectorXd& u) const;
     // f_int(x): the one kept by factorAt when x is its configuration, computed otherwise.
     void calcInternalForce(const Eigen::VectorXd& x, Eigen::VectorXd& f) const;
 
@@ -60,6 +79,7 @@ private:
     std::unique_ptr<SparseAssembler> consistentMass_;  // when the mass is consistent
     CholmodSolver solver_;
     Eigen::VectorXd factoredAt_, forceAtFactor_;  // x of the last factorAt and f_int(x) there
+    std::vector<PointMass> pointMasses_;
 };
 
 }  // namespace soro::fem

@@ -96,6 +96,10 @@ public:
         return euler_.updFactor();
     }
     fem::CholmodSolver& updLastFactor() override { return euler_.updFactor(); }
+    void setPointMasses(const std::vector<fem::PointMass>& masses) override {
+        euler_.setPointMasses(masses);
+        stepFactorIsCurrent_ = false;
+    }
     bool canReuseFactor() const override { return solver_.substeps.get() == 1 && solver_.newtonIterations.get() == 1; }
     void refactorAt(const Eigen::VectorXd& x) override {
         try {

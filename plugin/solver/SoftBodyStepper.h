@@ -6,10 +6,12 @@
 //   dynamic (EulerImplicitSolver): operator A = M/h^2 + D/h + K;  correction x += dx, v += dx/h
 // A stepper is a per-run workspace (sparse pattern, CHOLMOD analysis and factor).
 #include "fem/CholmodSolver.h"
+#include "fem/ImplicitEuler.h"
 
 #include <Eigen/Core>
 
 #include <stdexcept>
+#include <vector>
 
 namespace soro {
 
@@ -29,6 +31,11 @@ public:
     // The factor of the last updOperatorFactor, without refactoring (quasi-static modified Newton:
     // ConstraintSolver newtonRefactorEvery > 1). Only after an updOperatorFactor in this run.
     virtual fem::CholmodSolver& updLastFactor() { throw std::logic_error("this soft-body stepper holds no factor"); }
+    // Point masses moving with points of the body (fem::PointMass: a hanging ball's inertia along
+    // its string), from the next step on. Only dynamic steppers have inertia to add them to.
+    virtual void setPointMasses(const std::vector<fem::PointMass>& /*masses*/) {
+        throw std::logic_error("a point mass needs a dynamic soft-body solver (EulerImplicitSolver)");
+    }
     // Applies a correction dx found in constraint space.
     virtual void correct(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& dx) const = 0;
     // Factor reuse (ConstraintSolver refactorEvery > 1), for steppers whose sample is one

@@ -12,6 +12,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
 #include <cstdio>
 
 using namespace soro;
@@ -272,4 +273,70 @@ TEST(DynamicsValidation, UndampedBackwardEulerNeverGainsEnergy) {
     BoxBeam polar(true, 10.0);
     energies = runEnergies(polar, 8, 0.002, 300, maxKinetic);
     checkNonIncreasing("polar, 10 mN, converged", energies, maxKinetic);
+}
+
+// Reference: a second model. A fem::PointMass m along z at a node (weights 1, 0, 0, 0 of one of
+// its tetrahedra) is the same inertia as m added to that node's lumped z mass; and in a tetrahedron
+// with general weights w, a point mass along z in the step equals that extra mass lumped at a node
+// when all four weights sit on that node. Trajectories under a tip load, with Rayleigh damping
+// on K only (the point mass takes none of the mass-proportional part), by step()
+// (converged Newton) and by stepWithHeldFactor (the linearized step).
+TEST(DynamicsValidation, PointMassEqualsALumpedMassAlongItsDirection) {
+    const double h = 0.005, pointMass = 2e-4;  // s, kg (three times a node's mass)
+    for (const bool held : {false, true}) {
+        BoxBeam withPoint(true, 20.0), lumped(true, 20.0);
+        // A tip node and a tetrahedron holding it.
+        const int n = static_cast<int>(withPoint.mesh.points.size());
+        int node = -1;
+        for (int i = 0; i < n && node < 0; ++i)
+            if (withPoint.mesh.points[i].x() > kLength - 1e-9) node = i;
+        fem::PointMass p;
+        for (const fem::Tet& t : withPoint.mesh.tetrahedra) {
+            const auto at = std::find(t.begin(), t.end(), node);
+            if (at == t.end()) continue;
+            p.nodes = t;
+            p.weights = Eigen::Vector4d::Zero();
+            p.weights[at - t.begin()] = 1;
+            break;
+        }
+        p.direction = fem::Vec3::UnitZ();
+        p.mass = pointMass;
+        lumped.model.lumpedMass[3 * node + 2] += pointMass;
+
+        fem::ImplicitEulerSettings settings;
+        settings.rayleighStiffness = 0.01;
+        settings.newtonIterations = held ? 1 : 4;
+        fem::ImplicitEuler a(withPoint.model, settings), b(lumped.model, settings);
+        a.setPointMasses({p});
+        Eigen::VectorXd xa = withPoint.rest, va = Eigen::VectorXd::Zero(xa.size()), xb = xa, vb = va;
+        double largest = 0, motion = 0;
+        for (int k = 0; k < 40; ++k) {
+            if (held) {
+                a.factorAt(xa, h);
+                b.factorAt(xb, h);
+                a.stepWithHeldFactor(xa, va, withPoint.tipLoad, h);
+                b.stepWithHeldFactor(xb, vb, lumped.tipLoad, h);
+            } else {
+                a.step(xa, va, withPoint.tipLoad, h);
+                b.step(xb, vb, lumped.tipLoad, h);
+            }
+            largest = std::max(largest, (xa - xb).cwiseAbs().maxCoeff());
+            motion = std::max(motion, (xa - withPoint.rest).cwiseAbs().maxCoeff());
+        }
+        std::printf("  point mass vs lumped (%s): largest difference %.3e mm over a motion of %.3f mm\n", held ? "held factor" : "step",
+                    largest, motion);
+        EXPECT_GT(motion, 0.1);
+        EXPECT_LT(largest, 1e-9 * motion) << (held ? "held factor" : "step");
+    }
+    // Bad point masses.
+    BoxBeam beam(false, 1.0);
+    fem::ImplicitEuler euler(beam.model, {});
+    fem::PointMass bad;
+    bad.nodes = beam.mesh.tetrahedra.front();
+    bad.weights = Eigen::Vector4d::Constant(0.25);
+    bad.mass = -1;
+    EXPECT_THROW(euler.setPointMasses({bad}), std::invalid_argument);
+    bad.mass = 1e-4;
+    bad.direction = fem::Vec3(0, 0, 2);
+    EXPECT_THROW(euler.setPointMasses({bad}), std::invalid_argument);
 }
