@@ -9,7 +9,9 @@
 // plant's solve (phase Control):
 //   1. the pivot is the plant's effector point, extrapolated over [t_k, t_k+1]:
 //      p(t) = p_k + (p_k - p_k-1) (t - t_k) / T (a first-order prediction; holding p_k instead
-//      lags the plant by a sample, which pumps energy into the ball's bounce on the beam);
+//      lags the plant by a sample, which pumps energy into the ball's bounce on the beam); a
+//      string taut at the end of the last sample is first made taut about p_k (the ball moved
+//      radially onto |b - p_k| = L, its velocity kept): the extrapolation's error is not a force;
 //   2. the ball (b, v: mm, mm/s) is advanced over [t_k, t_k+1] by `substeps` steps h of a
 //      projected semi-implicit Euler (RATTLE-like, symplectic when undamped):
 //      v += h (g - c (v - p')), b* = b + h v,
@@ -21,11 +23,22 @@
 //      m g when the ball hangs still), averaged over the substeps, is the plant's external load over the next sample:
 //      mapped to the body's DOFs with the transpose of the point's rows (barycentric weights,
 //      J^T F), set with ConstraintSolverTask::setExternalLoad.
-// Limit of the explicit coupling (the added-mass instability of staggered co-simulation): the
-// ball's inertia reaches the plant one sample late, so the loop is stable only while the ball is
-// well lighter than the plant's effective mass at the effector (on the 10 g control beam a 0.5 g
-// ball settles, a 2 g one chatters sample to sample), and the plant needs damping (Rayleigh):
-// on a quasi-static plant the ball bounces on the beam for ever.
+// Coupling (`coupling`). The pull on the pivot is, with n the string's direction (pivot to ball),
+// v_t the ball's velocity relative to the pivot, a_p the pivot's acceleration:
+//   F = m (g.n + |v_t|^2 / L) n - m n n^T a_p   (+ the damping's reaction).
+// explicit: F as computed in 3., which holds the pivot's acceleration of the last sample,
+//   a_lag = (p'_k - p'_k-1) / T, so the ball's inertia reaches the plant a sample late: the
+//   added-mass instability of staggered co-simulation; stable only while the ball is well
+//   lighter than the plant's effective mass at the effector (on the 10 g control beam a 0.5 g
+//   ball settles, a 2 g one chatters sample to sample), and the plant needs damping (Rayleigh);
+//   on a quasi-static plant the ball bounces on the beam for ever.
+// implicit (default): the ball's mass along the vertical d (gravity's direction, the string's
+//   when the ball hangs) moves with the pivot inside the plant's implicit step (a fem::PointMass
+//   m d d^T at the point, ConstraintSolverTask::setPointMasses), and the load is the rest,
+//   F + m d d^T a_lag: the lagged inertia left is m (d d^T - n n^T) a_lag, of the order of
+//   m sin^2 of the swing angle. Only while the string stays taut over a sample (a slack one
+//   carries nothing; the point mass is then removed until it is taut again). Needs a dynamic plant (EulerImplicitSolver) and an effector point
+//   mapped into it (BarycentricMapping).
 // The string is inextensible and pulls only when taut (it goes slack, e.g. when the pivot drops
 // faster than the ball falls). The ball's position and velocity, the load and the
 // last pivot are Simbody discrete state (a copied State restores them).
@@ -37,6 +50,7 @@
 // effector no ConstraintSolver drives, no gravity, a swingDirection along gravity.
 #include "constraint/PositionEffector.h"
 #include "core/Component.h"
+#include "fem/ImplicitEuler.h"
 
 #include <memory>
 
@@ -52,14 +66,16 @@ struct BallState {
     Vec3 velocity = Vec3::Zero();
     Vec3 pivotForce = Vec3::Zero();  // mN, the load held on the plant over the current sample
     Vec3 pivot = Vec3::Zero();       // mm, the pivot at the last sample
+    Vec3 pivotVelocity = Vec3::Zero();  // mm/s, (p_k - p_k-1) / T of the last sample
+    bool taut = true;                   // the string pulled in the last substep
 };
 std::ostream& operator<<(std::ostream& out, const BallState& s);
 
 // One step h (s) of the pendulum of mass m (kg), length L (mm), pivot p (mm) moving at
 // pivotVelocity (mm/s), gravity g (mm/s^2), damping c (1/s) (step 2 above); returns the string's
-// pull on the pivot over the step (mN).
+// pull on the pivot over the step (mN); *taut (when given): whether the string pulled.
 Vec3 stepBall(BallState& ball, const Vec3& pivot, double mass, double length, const Vec3& gravity, double h,
-              const Vec3& pivotVelocity = Vec3::Zero(), double damping = 0);
+              const Vec3& pivotVelocity = Vec3::Zero(), double damping = 0, bool* taut = nullptr);
 
 class RigidBallDisturbance : public Component {
 public:
@@ -77,6 +93,11 @@ public:
                               "and air drag, lumped): a free swing decays as exp(-dampingRatio sqrt(g/L) t)",
                               Check().range(0, 1)};
     Attr<int> substeps{this, "substeps", 50, "", "Pendulum steps per sample", Check().atLeast(1)};
+    Attr<std::string> coupling{this, "coupling", "implicit", "",
+                               "How the ball's inertia reaches the plant: implicit (its mass along the vertical moves with the "
+                               "pivot in the plant's implicit step, the rest of the pull a sample late) or explicit (all of the "
+                               "pull a sample late: only for a ball well lighter than the plant's effective mass at the point)",
+                               Check().oneOf({"implicit", "explicit"})};
 
     void init(Scene& scene) override;
     void addToSystem(SystemBuilder& builder) override;
@@ -90,6 +111,9 @@ public:
     Vec3 calcPivot(const Eigen::VectorXd& x) const;
     // J^T f: a force f (mN) on the pivot as a nodal load on the body's DOFs (3n).
     Eigen::VectorXd calcNodalLoad(const Vec3& f) const;
+    bool isImplicit() const { return coupling.get() == "implicit"; }
+    // coupling="implicit": the ball's mass along the vertical at the pivot, for the plant's step.
+    fem::PointMass makePointMass() const;
     Vec3 getGravity() const { return gravity_; }
 
 private:

@@ -171,6 +171,51 @@ TEST(RigidBall, PlantSagsUnderTheBallAsUnderItsWeight) {
     EXPECT_LT((ball.back() - loaded.back()).norm(), 0.01 * (sagLoaded - sagBare));
 }
 
+TEST(RigidBall, ImplicitCouplingCarriesABallHeavierThanThePlantsTip) {
+    // The same dynamic plant (10 g beam) with a 2 g and a 6 g ball, starting still. Both couplings
+    // carry the 2 g ball to the static answer (the sag under m g on the tip node). The 6 g ball is
+    // heavier than the beam's effective mass at the tip: the explicit coupling (its inertia a
+    // sample late) keeps oscillating sample to sample (added-mass instability), the implicit one
+    // (its vertical mass in the plant's step) settles. Measured: 2 g sag 36.5967 mm both
+    // (static 36.5967), 6 g implicit 61.5600 (static 61.5591), last motion per sample over the
+    // last 50 samples 7.6e-4 mm implicit against 0.83 mm explicit.
+    const std::string solver = R"(<EulerImplicitSolver rayleighMass="2" rayleighStiffness="0.05" substeps="4"/>)";
+    const long samples = 300;
+    auto scene = Scene::loadText(plantScene(""), "ball.xml");
+    const auto& rest = dynamic_cast<const MechanicalObject&>(*scene->findComponent("Plant/dofs")).getRestPositions();
+    int tipNode = -1;
+    for (int i = 0; i < static_cast<int>(rest.size() / 3); ++i)
+        if ((rest.segment<3>(3 * i) - Eigen::Vector3d(100, 5, 5)).norm() < 1e-9) tipNode = i;
+    ASSERT_GE(tipNode, 0);
+    auto lastMotion = [](const std::vector<Eigen::VectorXd>& tip) {
+        double largest = 0;
+        for (size_t k = tip.size() - 50; k < tip.size(); ++k) largest = std::max(largest, (tip[k] - tip[k - 1]).norm());
+        return largest;
+    };
+    for (const double mass : {0.002, 0.006}) {
+        const std::string ball = R"(<RigidBallDisturbance name="ball" effector="@Tip/tip" mass=")" + formatValue(mass) + R"(" length="50" )";
+        const auto implicit = runTip(plantScene(ball + R"(coupling="implicit"/>)", solver), samples);
+        const auto explicit_ = runTip(plantScene(ball + R"(coupling="explicit"/>)", solver), samples);
+        const Vec3 weight = mass * kGravity;
+        const auto loaded = runTip(plantScene(R"(<ConstantForceField indices=")" + std::to_string(tipNode) + R"(" forces=")" +
+                                              formatValue(weight.x()) + " " + formatValue(weight.y()) + " " + formatValue(weight.z()) + R"("/>)",
+                                              solver),
+                                   samples);
+        const double staticSag = 5 - loaded.back()[2];
+        std::printf("ball %.0f g: sag implicit %.4f mm, explicit %.4f mm (static %.4f); last motion per sample implicit %.2e mm, "
+                    "explicit %.2e mm\n",
+                    1e3 * mass, 5 - implicit.back()[2], 5 - explicit_.back()[2], staticSag, lastMotion(implicit), lastMotion(explicit_));
+        EXPECT_NEAR(5 - implicit.back()[2], staticSag, 1e-3 * staticSag) << mass;
+        EXPECT_LT(lastMotion(implicit), 2e-5 * staticSag) << mass;
+        if (mass < 0.004) {
+            EXPECT_NEAR(5 - explicit_.back()[2], staticSag, 1e-3 * staticSag);
+            EXPECT_LT(lastMotion(explicit_), 2e-5 * staticSag);
+        } else {
+            EXPECT_GT(lastMotion(explicit_), 100 * lastMotion(implicit));
+        }
+    }
+}
+
 TEST(RigidBall, StateIsRestoredByReset) {
     // A swinging ball on a dynamic plant: a rerun after reset() is identical (the ball is State).
     const std::string xml = plantScene(R"(<RigidBallDisturbance name="ball" effector="@Tip/tip" mass="0.0005" length="50" initialAngle="10"/>)",
@@ -202,4 +247,9 @@ TEST(RigidBall, BadInput) {
     expect(R"(<RigidBallDisturbance name="ball" effector="@Tip/tip" mass="0.02" length="-5"/>)", "length=", "attribute 'length'");
     expect(R"(<RigidBallDisturbance name="ball" effector="@Tip/tip" point="1"/>)", "point=", "attribute 'point'");
     expect(R"(<RigidBallDisturbance name="ball" effector="@constraints"/>)", "effector=", "attribute 'effector'");
+    // The implicit coupling needs a plant with inertia (plantScene's default solver is quasi-static).
+    expect(R"(<RigidBallDisturbance name="ball" effector="@Tip/tip" coupling="implicit"/>)", "coupling=",
+           "RigidBallDisturbance 'ball': attribute 'coupling': \"implicit\" adds the ball's inertia to the plant's implicit step, but "
+           "StaticSolver");
+    expect(R"(<RigidBallDisturbance name="ball" effector="@Tip/tip" coupling="rigid"/>)", "coupling=", "attribute 'coupling'");
 }
