@@ -1,7 +1,7 @@
 // The longer runs of `soro experiment paper` (label "long", outside the default CI run; about
-// 25 min on 2 cores): the disturbance and tracking pairs against the acceptance of the control
-// issue, and the closed loop stable and 3x better under other plant stiffnesses (positioning at
-// E -30% and +30% of the observer's; the other pairs at +30%).
+// 20 min on 2 cores): the disturbance and tracking pairs against the acceptance of the control
+// issue, and the closed loop stable and 3x better in every pair under other plant stiffnesses
+// (E -30% and +30% of the observer's) and with the D experiments' ball 2.5 and 5 times heavier.
 #include "ExperimentTestUtil.h"
 
 #include <tuple>
@@ -33,26 +33,29 @@ TEST(PaperExperiment, DisturbanceAndTrackingPairsMeetTheAcceptance) {
     EXPECT_EQ(meanAfter(dir / "ctc.csv", "error_norm", -1).second, 1048);
 }
 
-
 TEST(PaperExperiment, ClosedLoopStaysBetterForPlantStiffnessErrors) {
-    // Plant E = 126 and 234 kPa: -30% and +30% of the observer's 180 kPa.
+    // Plant E = 126 and 234 kPa, -30% and +30% of the observer's 180 kPa: all three pairs, the
+    // closed loop at least 3x better than the open loop and stable. The goals are relative to the
+    // start (origin="start"), so each plant gets the same move from where it rests.
     for (const double E : {126.0, 234.0}) {
         const auto dir = freshDirectory("paper-E" + std::to_string(static_cast<int>(E)));
-        const CommandResult r = runSoro("experiment paper --only cpc,opc --jobs 2 --no-figures --output " + dir.string() +
-                                        " --set Plant/fem.youngModulus=" + std::to_string(E));
+        const CommandResult r =
+            runSoro("experiment paper --jobs 2 --no-figures --output " + dir.string() + " --set Plant/fem.youngModulus=" + std::to_string(E));
         ASSERT_EQ(r.exitCode, 0) << r.output;
         expectPairAccepted(dir, false);
+        expectBetterAndStable(dir, "cpcd", "opcd", 8.0);
+        expectBetterAndStable(dir, "ctc", "otc", 10 * M_PI);
     }
 }
 
-TEST(PaperExperiment, DisturbanceAndTrackingPairsStayBetterForAStifferPlant) {
-    // Plant E = 234 kPa (+30%): CPCD/OPCD and CTC/OTC, closed loop 3x better and stable. At -30%
-    // (126 kPa) their goals are outside the softer plant's workspace (docs/control.md: stable,
-    // saturated, 2.9x and 1.5x): not asserted, reported as not done.
-    const auto dir = freshDirectory("paper-others-E234");
-    const CommandResult r = runSoro("experiment paper --only cpcd,opcd,ctc,otc --jobs 2 --no-figures --output " + dir.string() +
-                                    " --set Plant/fem.youngModulus=234");
-    ASSERT_EQ(r.exitCode, 0) << r.output;
-    expectBetterAndStable(dir, "cpcd", "opcd", 8.0);
-    expectBetterAndStable(dir, "ctc", "otc", 10 * M_PI);
+TEST(PaperExperiment, DisturbancePairStaysBetterForHeavierBalls) {
+    // The ball 2.5 and 5 times heavier than the scenes' 20 g (the observer still knows nothing of
+    // it): CPCD at least 3x better than OPCD and stable.
+    for (const char* mass : {"0.05", "0.1"}) {
+        const auto dir = freshDirectory(std::string("paper-ball-") + mass);
+        const CommandResult r = runSoro("experiment paper --only cpcd,opcd --jobs 2 --no-figures --output " + dir.string() +
+                                        " --set Disturbance/ball.mass=" + mass);
+        ASSERT_EQ(r.exitCode, 0) << r.output;
+        expectBetterAndStable(dir, "cpcd", "opcd", 8.0);
+    }
 }

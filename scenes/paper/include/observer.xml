@@ -13,8 +13,12 @@
      so Newton converges linearly at the high tensions of these runs and a tighter tolerance only
      costs iterations (docs/control.md).
      Cables: one-sided (minForce 0: a cable cannot push), at most 5 N, their tension at the start
-     the scene's Value 'initialTension' (mN), and at most 3 mm of travel per control sample
-     (100 mm/s at T = 30 ms, the servos' speed; a larger step is clamped and flagged saturated).
+     the scene's Value 'initialTension' (mN), at most 3 mm of travel per control sample
+     (100 mm/s at T = 30 ms, the servos' speed; a larger step is clamped and flagged saturated)
+     and at most 50 mm of shortening (maxPositiveDisp, the servos' stroke): beyond about 60 mm the
+     model's legs buckle (the tensions level off at 3.3 N while the cables shorten, and Newton
+     finds no equilibrium: measured with the open loop on the 30% softer plant with the ball,
+     whose goal is 48 mm below the model's top); the closed loops use at most 42 mm.
      Included by cpc.xml ... otc.xml; units mm, kg, s (mN, kPa). -->
 <Node name="Observer" gravity="0 0 0">
     <MeshGmshLoader name="loader" filename="../../diamond/diamond.msh"/>
@@ -28,22 +32,22 @@
     <ConstraintSolver name="constraints" tolerance="0.01" newtonIterations="200" newtonRefactorEvery="5"/>
     <Node name="North">
         <MechanicalObject name="points" position="0 90 45"/>
-        <CableActuator name="north" pullPoint="0 15 -35" initialForce="@initialTension.value" maxForce="5000" maxDispVariation="3"/>
+        <CableActuator name="north" pullPoint="0 15 -35" initialForce="@initialTension.value" maxForce="5000" maxPositiveDisp="50" maxDispVariation="3"/>
         <BarycentricMapping/>
     </Node>
     <Node name="West">
         <MechanicalObject name="points" position="-90 0 45"/>
-        <CableActuator name="west" pullPoint="-15 0 -35" initialForce="@initialTension.value" maxForce="5000" maxDispVariation="3"/>
+        <CableActuator name="west" pullPoint="-15 0 -35" initialForce="@initialTension.value" maxForce="5000" maxPositiveDisp="50" maxDispVariation="3"/>
         <BarycentricMapping/>
     </Node>
     <Node name="South">
         <MechanicalObject name="points" position="0 -90 45"/>
-        <CableActuator name="south" pullPoint="0 -15 -35" initialForce="@initialTension.value" maxForce="5000" maxDispVariation="3"/>
+        <CableActuator name="south" pullPoint="0 -15 -35" initialForce="@initialTension.value" maxForce="5000" maxPositiveDisp="50" maxDispVariation="3"/>
         <BarycentricMapping/>
     </Node>
     <Node name="East">
         <MechanicalObject name="points" position="90 0 45"/>
-        <CableActuator name="east" pullPoint="15 0 -35" initialForce="@initialTension.value" maxForce="5000" maxDispVariation="3"/>
+        <CableActuator name="east" pullPoint="15 0 -35" initialForce="@initialTension.value" maxForce="5000" maxPositiveDisp="50" maxDispVariation="3"/>
         <BarycentricMapping/>
     </Node>
     <!-- The effector: the top point. Its goal is the controller's (goal link); effectorGoal is
