@@ -65,6 +65,22 @@ std::vector<Eigen::VectorXd> runTip(const std::string& xml, long samples) {
     return runTip(*scene, simulation, samples);
 }
 
+// The plant with the weight m g of a ball as a ConstantForceField on its tip node (the static
+// answer the ball must converge to), `samples` samples with `solver`.
+std::vector<Eigen::VectorXd> runWeightOnTip(double mass, const std::string& solver, long samples) {
+    auto scene = Scene::loadText(plantScene(""), "ball.xml");
+    const auto& rest = dynamic_cast<const MechanicalObject&>(*scene->findComponent("Plant/dofs")).getRestPositions();
+    int tipNode = -1;
+    for (int i = 0; i < static_cast<int>(rest.size() / 3); ++i)
+        if ((rest.segment<3>(3 * i) - Eigen::Vector3d(100, 5, 5)).norm() < 1e-9) tipNode = i;
+    if (tipNode < 0) throw std::runtime_error("the control beam has no node at its tip (100 5 5)");
+    const Vec3 weight = mass * kGravity;
+    return runTip(plantScene(R"(<ConstantForceField indices=")" + std::to_string(tipNode) + R"(" forces=")" + formatValue(weight.x()) + " " +
+                                 formatValue(weight.y()) + " " + formatValue(weight.z()) + R"("/>)",
+                             solver),
+                  samples);
+}
+
 }  // namespace
 
 // ---- The pendulum alone ----
@@ -144,26 +160,14 @@ TEST(RigidBall, PlantSagsUnderTheBallAsUnderItsWeight) {
     // The dynamic plant (backward Euler, Rayleigh damping) under gravity; a 0.5 g ball on 50 mm of
     // string at the tip, starting still: the tip sags further, by what a ConstantForceField of
     // m g on the tip node gives (the static answer of the same model), once the ball's bounce on
-    // the beam has died out. (On a quasi-static plant the ball bounces forever: nothing damps it.
-    // A 2 g ball, near the beam's effective mass at the tip, chatters: the explicit coupling's
-    // added-mass limit, see RigidBallDisturbance.h.) Measured: sag 24.1154 mm bare, 27.2318 mm
-    // with the ball, 27.2357 mm with m g on the tip node.
+    // the beam has died out. (On a quasi-static plant the ball bounces forever: nothing damps it.)
+    // Measured: sag 24.1154 mm bare, 27.2372 mm with the ball, 27.2357 mm with m g on the tip node.
     const double mass = 0.0005;
     const long samples = 300;
     const std::string solver = R"(<EulerImplicitSolver rayleighMass="2" rayleighStiffness="0.05" substeps="4"/>)";
     const auto bare = runTip(plantScene("", solver), samples);
     const auto ball = runTip(plantScene(R"(<RigidBallDisturbance name="ball" effector="@Tip/tip" mass="0.0005" length="50"/>)", solver), samples);
-    // The tip node's index in the plant's mesh.
-    auto scene = Scene::loadText(plantScene(""), "ball.xml");
-    const auto& rest = dynamic_cast<const MechanicalObject&>(*scene->findComponent("Plant/dofs")).getRestPositions();
-    int tipNode = -1;
-    for (int i = 0; i < static_cast<int>(rest.size() / 3); ++i)
-        if ((rest.segment<3>(3 * i) - Eigen::Vector3d(100, 5, 5)).norm() < 1e-9) tipNode = i;
-    ASSERT_GE(tipNode, 0);
-    const Vec3 weight = mass * kGravity;
-    const auto loaded = runTip(plantScene(R"(<ConstantForceField indices=")" + std::to_string(tipNode) + R"(" forces=")" +
-                                          formatValue(weight.x()) + " " + formatValue(weight.y()) + " " + formatValue(weight.z()) + R"("/>)", solver),
-                               samples);
+    const auto loaded = runWeightOnTip(mass, solver, samples);
     const double sagBare = 5 - bare.back()[2], sagBall = 5 - ball.back()[2], sagLoaded = 5 - loaded.back()[2];
     std::printf("tip sag: bare %.4f mm, with the ball %.4f mm, with m g on the tip node %.4f mm\n", sagBare, sagBall, sagLoaded);
     EXPECT_GT(sagBall, sagBare + 0.5 * (sagLoaded - sagBare));
@@ -181,12 +185,6 @@ TEST(RigidBall, ImplicitCouplingCarriesABallHeavierThanThePlantsTip) {
     // last 50 samples 7.6e-4 mm implicit against 0.83 mm explicit.
     const std::string solver = R"(<EulerImplicitSolver rayleighMass="2" rayleighStiffness="0.05" substeps="4"/>)";
     const long samples = 300;
-    auto scene = Scene::loadText(plantScene(""), "ball.xml");
-    const auto& rest = dynamic_cast<const MechanicalObject&>(*scene->findComponent("Plant/dofs")).getRestPositions();
-    int tipNode = -1;
-    for (int i = 0; i < static_cast<int>(rest.size() / 3); ++i)
-        if ((rest.segment<3>(3 * i) - Eigen::Vector3d(100, 5, 5)).norm() < 1e-9) tipNode = i;
-    ASSERT_GE(tipNode, 0);
     auto lastMotion = [](const std::vector<Eigen::VectorXd>& tip) {
         double largest = 0;
         for (size_t k = tip.size() - 50; k < tip.size(); ++k) largest = std::max(largest, (tip[k] - tip[k - 1]).norm());
@@ -196,11 +194,7 @@ TEST(RigidBall, ImplicitCouplingCarriesABallHeavierThanThePlantsTip) {
         const std::string ball = R"(<RigidBallDisturbance name="ball" effector="@Tip/tip" mass=")" + formatValue(mass) + R"(" length="50" )";
         const auto implicit = runTip(plantScene(ball + R"(coupling="implicit"/>)", solver), samples);
         const auto explicit_ = runTip(plantScene(ball + R"(coupling="explicit"/>)", solver), samples);
-        const Vec3 weight = mass * kGravity;
-        const auto loaded = runTip(plantScene(R"(<ConstantForceField indices=")" + std::to_string(tipNode) + R"(" forces=")" +
-                                              formatValue(weight.x()) + " " + formatValue(weight.y()) + " " + formatValue(weight.z()) + R"("/>)",
-                                              solver),
-                                   samples);
+        const auto loaded = runWeightOnTip(mass, solver, samples);
         const double staticSag = 5 - loaded.back()[2];
         std::printf("ball %.0f g: sag implicit %.4f mm, explicit %.4f mm (static %.4f); last motion per sample implicit %.2e mm, "
                     "explicit %.2e mm\n",
