@@ -2,8 +2,8 @@
 <!-- CPCD, closed-loop positioning control with disturbance (Zhang et al. 2016, Sec. IV, Table I: mu = 0.06). The observer (include/observer.xml) and the
      simulated robot (include/plant.xml) as in cpc.xml, which gives the protocol: cables held at the
      initial tension while the plant settles (t < 1.5 s), then control every T = 30 ms.
-     Positioning: the goal (5, 15, -15) mm from the top's measured position when control starts
-     (origin="start", 21.6 mm, see cpc.xml); 8 s of control
+     Positioning: the goal (10, 28.5, -15.5) mm from the top's measured position when control
+     starts (origin="start", 34.0 mm, see cpc.xml); 8 s of control
      (9.5 s in all).
      D: a swinging ball hangs from the plant's top (Disturbance node).
      Run: build/bin/soro run scenes/paper/cpcd.xml --duration 9.5 -->
@@ -12,7 +12,7 @@
     <Include file="include/observer.xml"/>
     <Include file="include/plant.xml"/>
     <Node name="Control">
-        <EffectorGoal name="goal" origin="start" startWindow="0.63" position="5 15 -15"/>
+        <EffectorGoal name="goal" origin="start" startWindow="0.63" position="10 28.5 -15.5"/>
         <ObserverClosedLoopController name="controller" mu="0.06" mode="force" period="0.03" startTime="1.5"
             solver="@/Observer/constraints" goal="@goal" sensor="@/Plant/mocap" plant="@/Plant/servos"/>
         <ControllerMonitor name="monitor" filename="cpcd.csv"/>

@@ -15,10 +15,12 @@
      Cables: one-sided (minForce 0: a cable cannot push), at most 5 N, their tension at the start
      the scene's Value 'initialTension' (mN), at most 3 mm of travel per control sample
      (100 mm/s at T = 30 ms, the servos' speed; a larger step is clamped and flagged saturated)
-     and at most 50 mm of shortening (maxPositiveDisp, the servos' stroke): beyond about 60 mm the
-     model's legs buckle (the tensions level off at 3.3 N while the cables shorten, and Newton
-     finds no equilibrium: measured with the open loop on the 30% softer plant with the ball,
-     whose goal is 48 mm below the model's top); the closed loops use at most 42 mm.
+     and displacement targets of at most 50 mm of shortening (maxPositiveDisp, the servos'
+     stroke): the open loop on the 30% softer plant with the ball, whose goal lies 48 mm below the
+     model's top, drove the model's cables to 72 mm, where its legs buckle (the tensions level off
+     at 3.3 N while the cables shorten) and Newton found no equilibrium. The nominal open loops
+     stay below 47 mm; the closed loops' force commands are not bounded by it (up to 67 mm on the
+     softer plant, 42 mm nominal).
      Included by cpc.xml ... otc.xml; units mm, kg, s (mN, kPa). -->
 <Node name="Observer" gravity="0 0 0">
     <MeshGmshLoader name="loader" filename="../../diamond/diamond.msh"/>
