@@ -26,7 +26,7 @@
          is damped at 5% of critical (string friction and air drag, lumped: a free swing keeps 73%
          of its amplitude per 0.63 s cycle): the paper's ball stops swaying within its run (Fig. 4:
          the closed-loop error is zero 3.2 s after the start), an undamped pendulum on our plant
-         does not (with dampingRatio 0, CPCD's last 2 s are 0.24 mm instead of 0.16). -->
+         does not (with dampingRatio 0, CPCD's last 2 s are 0.32 mm instead of 0.16). -->
     <Node name="Disturbance">
         <RigidBallDisturbance name="ball" effector="@/Plant/Effector/top" mass="0.02" length="100" initialAngle="15" dampingRatio="0.05"/>
     </Node>
