@@ -28,9 +28,9 @@
 //   F = m (g.n + |v_t|^2 / L) n - m n n^T a_p   (+ the damping's reaction).
 // explicit: F as computed in 3., which holds the pivot's acceleration of the last sample,
 //   a_lag = (p'_k - p'_k-1) / T, so the ball's inertia reaches the plant a sample late: the
-//   added-mass instability of staggered co-simulation; stable only while the ball is well
-//   lighter than the plant's effective mass at the effector (on the 10 g control beam a 0.5 g
-//   ball settles, a 2 g one chatters sample to sample), and the plant needs damping (Rayleigh);
+//   added-mass instability of staggered co-simulation; stable only while the ball is lighter
+//   than the plant's effective mass at the effector (on the 10 g control beam a 2 g ball
+//   settles, a 6 g one oscillates sample to sample), and the plant needs damping (Rayleigh);
 //   on a quasi-static plant the ball bounces on the beam for ever.
 // implicit (default): the ball's mass along the vertical d (gravity's direction, the string's
 //   when the ball hangs) moves with the pivot inside the plant's implicit step (a fem::PointMass
