@@ -87,6 +87,9 @@ void Controller::addToSystem(SystemBuilder&) {
                              " steps " + solver_->getSolver().describe() + " at every dt");
     }
     firstSample_ = static_cast<long>(std::ceil(startTime.get() / dt - 1e-9));
+    // An origin="start" goal's window: the samples first - n ... first - 1 before the first control sample.
+    const Goal* g = goal.get();
+    startWindowSamples_ = g && g->isRelativeToStart() ? std::lround(g->startWindow.get() / dt) : 0;
     // The actuators' limits, as the commands are clamped to them.
     limits_.clear();
     for (const CableBase* a : solver_->getActuators())
@@ -150,10 +153,8 @@ void ControllerTask::atSample(const SampleInfo& sample, SimTK::State&) {
     solverTask_->setHold(!component_.isControlSample(sample.index + 1));
     const ConstraintSpace& space = solverTask_->getConstraintSpace();
     // The start window of an origin="start" goal: its samples before the first control sample.
-    const Goal* goal = component_.goal.get();
-    const long startWindow = goal && goal->isRelativeToStart() ? std::lround(goal->startWindow.get() / component_.getNode()->getDt()) : 0;
     const long first = component_.getFirstSample();
-    if (sample.index < first && sample.index >= first - startWindow) addToStart(measurement_->measure(sample, space).rows);
+    if (sample.index < first && sample.index >= first - component_.getStartWindowSamples()) addToStart(measurement_->measure(sample, space).rows);
     if (!component_.isControlSample(sample.index)) return;
     const std::vector<ActuatorLimits>& limits = component_.getLimits();
     const int m = static_cast<int>(limits.size());

@@ -118,6 +118,8 @@ public:
     long getSampleStride() const { return stride_; }
     long getFirstSample() const { return firstSample_; }
     bool isControlSample(long k) const { return k >= firstSample_ && (k - firstSample_) % stride_ == 0; }
+    // Samples before the first control sample whose measurements an origin="start" goal averages (0 otherwise).
+    long getStartWindowSamples() const { return startWindowSamples_; }
     double getSamplingPeriod() const { return static_cast<double>(stride_) * getNode()->getDt(); }
 
     // The law of one run.
@@ -135,7 +137,7 @@ public:
 private:
     const ConstraintSolver* solver_ = nullptr;
     std::vector<ActuatorLimits> limits_;
-    long stride_ = 1, firstSample_ = 0;
+    long stride_ = 1, firstSample_ = 0, startWindowSamples_ = 0;
 };
 
 // One sample of a controller's run.

@@ -49,7 +49,6 @@ void ImplicitEuler::setPointMasses(std::vector<PointMass> masses) {
         }
     }
     pointMasses_ = std::move(masses);
-    factoredAt_.resize(0);
 }
 
 Eigen::VectorXd ImplicitEuler::applyPointMasses(const Eigen::VectorXd& u) const {
