@@ -31,6 +31,10 @@ public:
 class ForceField {
 public:
     virtual ~ForceField() = default;
+    // true when addForce is -dW/dx of calcEnergy (the force has a potential), so that Newton's
+    // line search may use the total potential; false for SOFA's corotational "large" force, which
+    // is not the gradient of an energy (a line search then uses the residual norm).
+    virtual bool hasPotential() const { return true; }
     // W(x), in mN.mm.
     virtual double calcEnergy(const Eigen::Ref<const Eigen::VectorXd>& x) const = 0;
     // f += -dW/dx, in mN.

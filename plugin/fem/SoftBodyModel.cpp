@@ -4,6 +4,12 @@
 
 namespace soro::fem {
 
+bool SoftBodyModel::hasPotential() const {
+    for (const ForceField* ff : forceFields)
+        if (!ff->hasPotential()) return false;
+    return true;
+}
+
 double SoftBodyModel::calcStrainEnergy(const Eigen::VectorXd& x) const {
     double energy = 0;
     for (const ForceField* ff : forceFields) energy += ff->calcEnergy(x);

@@ -27,6 +27,9 @@ struct SoftBodyModel {
 
     int size() const { return 3 * nodeCount; }
     bool hasMass() const { return lumpedMass.size() > 0; }
+    // true when every force field's force is the gradient of its energy (ForceField::hasPotential):
+    // then f_int = -dW/dx and Pi(x) is a merit function for Newton's line search.
+    bool hasPotential() const;
     // Strain energy W(x) (+infinity where a force field is undefined, e.g. an inverted NeoHookean element).
     double calcStrainEnergy(const Eigen::VectorXd& x) const;
     // f = f_int(x); throws what the force fields throw (InvertedElementError).
