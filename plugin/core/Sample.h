@@ -2,7 +2,8 @@
 // The per-run side of components. A run (solver/Simulation) asks every component for a
 // SampleTask; tasks hold what changes during a run and is not in the Simbody State (solver
 // workspaces, open output files). At every sample time t_k = k * dt the tasks are called in
-// phase order: soft-body solvers, then controllers, then outputs.
+// phase order: soft-body solvers, then mappings (mapped points follow their bodies, so that
+// controllers and outputs always see them where the body put them), then controllers, then outputs.
 #include <functional>
 #include <string>
 #include <vector>
@@ -36,7 +37,7 @@ struct SampleInfo {
 
 class SampleTask {
 public:
-    enum class Phase { Solve = 0, Control = 1, Output = 2 };
+    enum class Phase { Solve = 0, Map = 1, Control = 2, Output = 3 };
     virtual ~SampleTask() = default;
     virtual Phase getPhase() const = 0;
     // Called at every sample with the State at t_k (realized to Stage::Velocity); may change it.

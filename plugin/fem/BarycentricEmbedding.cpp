@@ -147,11 +147,12 @@ EmbeddingError::EmbeddingError(int point, const Vec3& position, double distance,
 
 BarycentricEmbedding::BarycentricEmbedding(const Eigen::Ref<const Eigen::VectorXd>& parentRest,
                                            const std::vector<Tet>& tetrahedra, const std::vector<Vec3>& childRest,
-                                           double maxDistance)
-    : BarycentricEmbedding(toPoints(parentRest), tetrahedra, childRest, maxDistance) {}
+                                           double maxDistance, OutsideRule outsideRule)
+    : BarycentricEmbedding(toPoints(parentRest), tetrahedra, childRest, maxDistance, outsideRule) {}
 
 BarycentricEmbedding::BarycentricEmbedding(const std::vector<Vec3>& parentRest, const std::vector<Tet>& tetrahedra,
-                                           const std::vector<Vec3>& childRest, double maxDistance)
+                                           const std::vector<Vec3>& childRest, double maxDistance,
+                                           OutsideRule outsideRule)
     : numParentNodes_(static_cast<int>(parentRest.size())) {
     if (!(maxDistance >= 0))
         throw std::invalid_argument("BarycentricEmbedding: maxDistance must be >= 0 mm (got " +
@@ -238,6 +239,19 @@ BarycentricEmbedding::BarycentricEmbedding(const std::vector<Vec3>& parentRest, 
             bestDistance = std::numeric_limits<double>::infinity();
             for (int e = 0; e < static_cast<int>(geom.size()); ++e) considerNearest(e);
             throw EmbeddingError(static_cast<int>(i), p, bestDistance, maxDistance);
+        }
+        // SOFA's rule for a point outside the mesh: the tetrahedron with the nearest centroid.
+        if (bestDistance > 0 && outsideRule == OutsideRule::NearestCentroid) {
+            double nearest = std::numeric_limits<double>::infinity();
+            for (int e = 0; e < static_cast<int>(geom.size()); ++e) {
+                const Vec3 centroid = 0.25 * (geom[e].X[0] + geom[e].X[1] + geom[e].X[2] + geom[e].X[3]);
+                const double d2 = (p - centroid).squaredNorm();
+                if (d2 < nearest) {
+                    nearest = d2;
+                    best = e;
+                }
+            }
+            bestW = geom[best].calcWeights(p);
         }
         tet_[i] = tetrahedra[best];
         tetIndex_[i] = best;

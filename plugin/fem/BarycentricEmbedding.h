@@ -13,15 +13,22 @@
 //   - a point inside a tetrahedron (all weights >= -1e-12, so a point on a face or an edge counts
 //     as inside) uses it; where several contain it (shared faces, edges, nodes) the one whose
 //     smallest weight is largest, then the lowest index;
-//   - a point outside every tetrahedron uses the NEAREST one (smallest Euclidean distance from the
-//     point to the tetrahedron as a solid) with extrapolated weights (still sum 1, some negative;
-//     extrapolation is affine, so affine motions of that tetrahedron are still followed exactly);
-//   - if that distance exceeds maxDistance, EmbeddingError is thrown.
+//   - a point outside every tetrahedron is bound, with extrapolated weights (still sum 1, some
+//     negative; extrapolation is affine, so affine motions of that tetrahedron are still followed
+//     exactly), by one of two rules (OutsideRule):
+//       NearestCentroid (SOFA's BarycentricMapping on a MeshTopology, the default): the
+//         tetrahedron whose centroid is nearest (squared Euclidean distance, lowest index on ties);
+//       NearestTetrahedron: the tetrahedron nearest as a solid (smallest Euclidean distance from
+//         the point to it), the one whose extrapolation is shortest;
+//   - if the point's distance to the mesh (to the nearest tetrahedron as a solid, whatever the
+//     rule) exceeds maxDistance, EmbeddingError is thrown.
 // Search: a uniform grid over the mesh bounding box (about one tetrahedron per cell), each cell
 // listing the tetrahedra whose bounding box overlaps it. Inside test: the tetrahedra of the
 // point's cell. Outside: the tetrahedra listed in the cells within maxDistance of the point (the
 // exact distance is computed only for those whose bounding box is closer than the best so far);
 // only when nothing lies within maxDistance are all tetrahedra scanned, to report the distance.
+// NearestCentroid then scans the centroids of all tetrahedra for each outside point (O(tetrahedra)
+// per outside point: ~10 us per point on a 4200-tet mesh).
 // Cost: building the grid (~ 20 cell entries per tetrahedron) plus, per point, the tetrahedra of
 // a few cells; measured 10-20 ms for 1000 points (some outside) on a 4200-tet mesh.
 #include "fem/ForceField.h"
@@ -49,22 +56,26 @@ private:
 
 class BarycentricEmbedding {
 public:
+    enum class OutsideRule { NearestCentroid, NearestTetrahedron };
+
     // parentRest: rest positions of the mesh nodes (n of them, mm); tetrahedra: node indices (any
     // orientation); childRest: the points to embed (m, mm); maxDistance >= 0 (mm, may be infinite).
     // Throws EmbeddingError for a point too far from the mesh, std::invalid_argument for a node
     // index out of range, a degenerate tetrahedron (|6V| <= 1e-12 edge^3), an empty mesh with child
     // points, a negative or NaN maxDistance, or a flat vector whose size is not a multiple of 3.
     BarycentricEmbedding(const std::vector<Vec3>& parentRest, const std::vector<Tet>& tetrahedra,
-                         const std::vector<Vec3>& childRest, double maxDistance);
+                         const std::vector<Vec3>& childRest, double maxDistance,
+                         OutsideRule outsideRule = OutsideRule::NearestCentroid);
     BarycentricEmbedding(const Eigen::Ref<const Eigen::VectorXd>& parentRest, const std::vector<Tet>& tetrahedra,
-                         const std::vector<Vec3>& childRest, double maxDistance);
+                         const std::vector<Vec3>& childRest, double maxDistance,
+                         OutsideRule outsideRule = OutsideRule::NearestCentroid);
 
     int getNumPoints() const { return static_cast<int>(tet_.size()); }    // m
     int getNumParentNodes() const { return numParentNodes_; }             // n
     const Tet& getTetrahedron(int i) const { return tet_[i]; }             // node indices of t(i)
     const Eigen::Vector4d& getWeights(int i) const { return weights_[i]; }  // w_i, sum 1
     int getTetrahedronIndex(int i) const { return tetIndex_[i]; }          // index of t(i) in the mesh
-    double getDistance(int i) const { return distance_[i]; }              // rest distance to t(i), 0 inside (mm)
+    double getDistance(int i) const { return distance_[i]; }              // rest distance to the mesh, 0 inside (mm)
 
     // p_i = sum_a w_ia x_{n_a}. x is 3n (node-major). Linear, so it maps velocities and
     // displacements too. Throws std::invalid_argument if x is not 3n long.

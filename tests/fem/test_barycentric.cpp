@@ -126,7 +126,8 @@ TEST(BarycentricEmbedding, OutsidePointUsesTheNearestTetrahedron) {
     const Vec3 n = Vec3(1, 1, 1).normalized();
     const Vec3 nearFirst = Vec3::Constant(1.0 / 3) + 1.0 * n;  // above the centroid of face (1,2,3)
     const Vec3 nearSecond(8, 0, 0);                            // 2 mm from node 4
-    const BarycentricEmbedding emb(nodes, tets, {nearFirst, nearSecond}, 5);
+    const auto nearest = BarycentricEmbedding::OutsideRule::NearestTetrahedron;
+    const BarycentricEmbedding emb(nodes, tets, {nearFirst, nearSecond}, 5, nearest);
     EXPECT_EQ(emb.getTetrahedronIndex(0), 1);
     EXPECT_NEAR(emb.getDistance(0), 1, 1e-14);
     EXPECT_EQ(emb.getTetrahedronIndex(1), 0);
@@ -138,9 +139,38 @@ TEST(BarycentricEmbedding, OutsidePointUsesTheNearestTetrahedron) {
     std::mt19937 rng(4);
     std::vector<Vec3> points;
     for (int i = 0; i < 300; ++i) points.push_back(randomPointIn(Vec3::Constant(-8), kBox + Vec3::Constant(8), rng));
-    const BarycentricEmbedding box(mesh.points, mesh.tetrahedra, points, 20);
+    const BarycentricEmbedding box(mesh.points, mesh.tetrahedra, points, 20, nearest);
     for (int i = 0; i < box.getNumPoints(); ++i)
         EXPECT_NEAR(box.getDistance(i), distanceToBoxMesh(points[i]), 1e-12) << "point " << i;
+}
+
+TEST(BarycentricEmbedding, OutsidePointUsesTheNearestCentroidLikeSofa) {
+    // A large tetrahedron and a small one beside it. The point is 0.40 mm outside the slanted face
+    // x + y + z = 10 of the large one, 3 mm from the small one, but nearer the small one's centroid
+    // (squared distances 12.1 against 48.5 mm^2): SOFA's rule binds it to the small one.
+    const std::vector<Vec3> nodes = {{0, 0, 0}, {10, 0, 0}, {0, 10, 0}, {0, 0, 10},
+                                     {12, 0, 0}, {13, 0, 0}, {12, 1, 0}, {12, 0, 1}};
+    const std::vector<Tet> tets = {{0, 1, 2, 3}, {4, 5, 6, 7}};
+    const Vec3 p(9, 1.5, 0.2);
+    const double toLargeFace = (p.sum() - 10) / std::sqrt(3.0);
+    const BarycentricEmbedding sofa(nodes, tets, {p}, 5);  // NearestCentroid is the default
+    EXPECT_EQ(sofa.getTetrahedronIndex(0), 1);
+    EXPECT_NEAR(sofa.getDistance(0), toLargeFace, 1e-14);  // the distance to the mesh, whatever the rule
+    const BarycentricEmbedding nearest(nodes, tets, {p}, 5, BarycentricEmbedding::OutsideRule::NearestTetrahedron);
+    EXPECT_EQ(nearest.getTetrahedronIndex(0), 0);
+    // Both reproduce the point at rest and follow affine motions (extrapolated weights).
+    Mat3 A;
+    A << 1.1, 0.2, 0, -0.1, 0.9, 0.3, 0, 0.2, 1.2;
+    const Vec3 b(1, -2, 3);
+    const Eigen::VectorXd x = affine(nodes, A, b);
+    for (const BarycentricEmbedding* e : {&sofa, &nearest}) {
+        EXPECT_NEAR(e->getWeights(0).sum(), 1, 1e-14);
+        EXPECT_LT((e->mapPoint(0, affine(nodes, Mat3::Identity(), Vec3::Zero())) - p).norm(), 1e-12);
+        EXPECT_LT((e->mapPoint(0, x) - (A * p + b)).norm(), 1e-12);
+    }
+    // Inside points do not depend on the rule; too far is an error under both.
+    EXPECT_EQ(BarycentricEmbedding(nodes, tets, {{1, 1, 1}}, 0).getTetrahedronIndex(0), 0);
+    EXPECT_THROW(BarycentricEmbedding(nodes, tets, {p}, 0.3), EmbeddingError);
 }
 
 TEST(BarycentricEmbedding, FarPointNamesPointAndDistance) {

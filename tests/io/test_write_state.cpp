@@ -62,6 +62,42 @@ TEST(WriteState, SoftBodyEveryNSamples) {
     }
 }
 
+TEST(WriteState, MappedPointsWithoutAConstraintSolverFollowTheirBody) {
+    // A child node of points bound by a BarycentricMapping, no ConstraintSolver: the mapping is
+    // applied before every output, so its WriteState writes where the body carried the points.
+    // The points sit on mesh nodes 4 x 1 x 1 cells: (40, 10, 10) is a tip node, (20, 0, 0) a middle
+    // one, so each written row must equal that node's row in the body's own file.
+    auto dir = freshDirectory("csv-mapped");
+    const std::string xml = beamScene(writeBeamMesh(dir), R"(        <WriteState filename="beam.csv"/>
+        <Node name="Points">
+            <MechanicalObject name="points" position="40 10 10  20 0 0"/>
+            <BarycentricMapping/>
+            <WriteState filename="points.csv"/>
+        </Node>)");
+    auto scene = Scene::loadText(xml, "beam.xml");
+    Simulation simulation(*scene);
+    runScene(simulation, 6, dir);
+    const CsvTable body = readCsv((dir / "beam.csv").string()), points = readCsv((dir / "points.csv").string());
+    const MechanicalObject& beam = beamBody(*scene);
+    const int n = beam.getNodeCount();
+    auto nodeAt = [&](const fem::Vec3& p) {
+        for (int i = 0; i < n; ++i)
+            if ((beam.getRestPositions().segment<3>(3 * i) - p).norm() < 1e-9) return i;
+        return -1;
+    };
+    const int nodes[2] = {nodeAt({40, 10, 10}), nodeAt({20, 0, 0})};
+    ASSERT_GE(nodes[0], 0);
+    ASSERT_GE(nodes[1], 0);
+    ASSERT_EQ(points.rows.size(), 7u * 2);  // samples 0..6, two points each
+    for (size_t r = 0; r < points.rows.size(); ++r) {
+        const long k = static_cast<long>(r / 2);
+        const auto& bodyRow = body.rows[static_cast<size_t>(k * n + nodes[r % 2])];
+        for (int a = 0; a < 3; ++a) EXPECT_NEAR(points.rows[r][3 + a], bodyRow[3 + a], 1e-9) << "sample " << k << " point " << r % 2;
+    }
+    // The tip moved under its load: the test would not see a point stuck at rest otherwise.
+    EXPECT_LT(points.rows[points.rows.size() - 2][8], -1e-3);
+}
+
 TEST(WriteState, RigidBodiesAtTheEndWriteTheLastRow) {
     auto dir = freshDirectory("csv-rigid-end");
     auto scene = Scene::loadText(R"(<Node name="root" dt="0.01">

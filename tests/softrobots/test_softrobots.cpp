@@ -1,0 +1,158 @@
+// The SoftRobots tutorial cable robots of scenes/softrobots/ (Diamond, Trunk, cable finger), each
+// quasi-static and dynamic. References:
+//   - SOFA v25.06 + SoftRobots on the Diamond (../shared/data/sofa-diamond-reference/README.md):
+//     its rest compliance, its first dynamic step's W, its equilibrium (effector, cable forces);
+//   - a second method everywhere: the quasi-static equilibrium (Newton on f_ext + f(x) + H^T lambda
+//     = 0) against the state the damped dynamic simulation (linearized implicit Euler) settles in.
+// The meshes are reference data outside the repository: each test skips when its file is absent.
+// Units: mm, kg, s, mN.
+#include "../core/SceneTestUtil.h"
+
+#include "constraint/ConstraintSolver.h"
+#include "solver/Simulation.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+using namespace soro;
+using namespace soro::test;
+
+namespace {
+
+std::filesystem::path sharedData(const std::string& relative) { return std::filesystem::path(SORO_SHARED_DIR) / "data" / relative; }
+
+#define SKIP_WITHOUT(relative)                                                                      \
+    do {                                                                                            \
+        if (!std::filesystem::exists(sharedData(relative)))                                         \
+            GTEST_SKIP() << sharedData(relative) << " is absent (reference data, not part of soro)"; \
+    } while (0)
+
+// A run of one of the scenes of scenes/softrobots/, keeping the constraint space of every sample.
+struct RobotRun {
+    std::unique_ptr<Scene> scene;
+    std::unique_ptr<Simulation> simulation;
+    std::vector<ConstraintSpace> samples;
+
+    RobotRun(const std::string& sceneName, const std::string& solverPath, long count,
+             const std::vector<AttributeOverride>& overrides = {}) {
+        SceneOptions options;
+        options.overrides = overrides;
+        scene = Scene::loadFile(scenePath("softrobots/" + sceneName), options);
+        simulation = std::make_unique<Simulation>(*scene);
+        const Component& solver = *scene->findComponent(solverPath);
+        RunOptions run;
+        run.samples = count;
+        run.outputDirectory = freshDirectory("softrobots/" + sceneName).string();
+        run.progress = [&](const SampleInfo&, long) {
+            samples.push_back(dynamic_cast<const ConstraintSolverTask&>(*simulation->findTask(solver)).getConstraintSpace());
+        };
+        simulation->run(run);
+    }
+    const ConstraintSpace& last() const { return samples.back(); }
+    // The largest motion of the effector rows over the last `window` samples (mm): how still it is.
+    double effectorMotionOverLast(size_t window) const {
+        double largest = 0;
+        for (size_t k = samples.size() - window; k < samples.size(); ++k)
+            largest = std::max(largest, (samples[k].deltaE - last().deltaE).cwiseAbs().maxCoeff());
+        return largest;
+    }
+};
+
+std::string format(const Eigen::VectorXd& v) {
+    std::string text;
+    char buffer[32];
+    for (Eigen::Index i = 0; i < v.size(); ++i) {
+        std::snprintf(buffer, sizeof buffer, "%s%.7g", i ? ", " : "", v[i]);
+        text += buffer;
+    }
+    return "(" + text + ")";
+}
+
+// ---- the Diamond against SOFA ----
+
+// SOFA's figures (sofa-diamond-reference/README.md): rows and columns north, west, south, east.
+const Eigen::Vector3d kSofaEffector(0.202087, -15.1829, 126.696);
+const Eigen::Vector4d kSofaForces(3345.5, -415.4, 2478.0, -375.1);  // lambda/dt, mN
+Eigen::Matrix4d sofaRestCompliance() {
+    Eigen::Matrix4d W;
+    W << 0.00853331733, 0.00153607891, -0.0031799824, 0.00124851147,  //
+        0.00153607891, 0.00827800393, 0.00154933611, -0.00310316892,  //
+        -0.0031799824, 0.00154933611, 0.00830897114, 0.00132050336,   //
+        0.00124851147, -0.00310316892, 0.00132050336, 0.00777880356;
+    return W;
+}
+// Euler step-1 W = dt H (M + dt^2 K)^-1 H^T (impulse units); soro's W_aa = W dt at dt = 0.1 s.
+const Eigen::Vector4d kSofaStep1Diagonal(0.0714800759, 0.068399841, 0.068646997, 0.0649377616);
+
+const char* kDiamondMesh = "softrobots-diamond/diamond.vtk";
+
+TEST(SoftRobotsDiamond, RestComplianceMatchesSofa) {
+    SKIP_WITHOUT(kDiamondMesh);
+    RobotRun run("diamond_static.xml", "Diamond/constraints", 0);
+    const Eigen::MatrixXd& W = run.samples.at(0).Waa;
+    const Eigen::Matrix4d sofa = sofaRestCompliance();
+    std::printf("rest W_aa diagonal: soro %s, SOFA %s\n", format(W.diagonal()).c_str(), format(sofa.diagonal()).c_str());
+    EXPECT_LT((W - sofa).norm() / sofa.norm(), 1e-4);
+    for (int i = 0; i < 4; ++i) EXPECT_NEAR(W(i, i), sofa(i, i), 1e-4 * sofa(i, i)) << i;
+}
+
+TEST(SoftRobotsDiamond, FirstDynamicStepComplianceMatchesSofa) {
+    SKIP_WITHOUT(kDiamondMesh);
+    RobotRun run("diamond_dynamic.xml", "Diamond/constraints", 0);
+    const Eigen::VectorXd soro = run.samples.at(0).Waa.diagonal(), sofa = 0.1 * kSofaStep1Diagonal;
+    std::printf("step-1 W_aa diagonal: soro %s, SOFA x dt %s\n", format(soro).c_str(), format(sofa).c_str());
+    for (int i = 0; i < 4; ++i) EXPECT_NEAR(soro[i], sofa[i], 1e-4 * sofa[i]) << i;
+}
+
+void expectSofasEquilibrium(const ConstraintSpace& s) {
+    std::printf("effector %s (SOFA %s), forces %s mN (SOFA %s)\n", format(s.deltaE).c_str(), format(kSofaEffector).c_str(),
+                format(s.lambda).c_str(), format(kSofaForces).c_str());
+    EXPECT_LT((s.deltaE - kSofaEffector).norm(), 0.05);
+    for (int i = 0; i < 4; ++i) EXPECT_NEAR(s.lambda[i], kSofaForces[i], 0.005 * std::abs(kSofaForces[i])) << i;
+    EXPECT_NEAR(s.deltaA[0], 20, 1e-6);
+}
+
+TEST(SoftRobotsDiamond, QuasiStaticEquilibriumMatchesSofa) {
+    SKIP_WITHOUT(kDiamondMesh);
+    RobotRun run("diamond_static.xml", "Diamond/constraints", 22);
+    expectSofasEquilibrium(run.last());
+}
+
+TEST(SoftRobotsDiamond, DynamicRunSettlesAtSofasEquilibrium) {
+    // SOFA's own set-up: dt = 0.1 s, no Rayleigh damping, the north cable pulled 20 mm at once;
+    // SOFA settles by step ~50 and runs 200.
+    SKIP_WITHOUT(kDiamondMesh);
+    RobotRun run("diamond_dynamic.xml", "Diamond/constraints", 200);
+    EXPECT_LT(run.effectorMotionOverLast(20), 1e-3);
+    expectSofasEquilibrium(run.last());
+}
+
+// ---- the quasi-static equilibrium against the settled dynamic one ----
+
+// Runs the static and the dynamic variant of a robot with the same commands; the dynamic one for
+// `seconds` at its scene's dt, until its effector is still; compares their effector positions.
+void expectStaticAndDynamicAgree(const std::string& robot, const std::string& solver, long staticSamples, long dynamicSamples,
+                                 const std::vector<AttributeOverride>& commands) {
+    RobotRun quasiStatic(robot + "_static.xml", solver, staticSamples, commands);
+    RobotRun dynamic(robot + "_dynamic.xml", solver, dynamicSamples, commands);
+    const double still = dynamic.effectorMotionOverLast(dynamic.samples.size() / 10);
+    std::printf("%s: quasi-static effector %s, dynamic %s after %ld samples (still to %.2g mm), forces %s / %s mN\n", robot.c_str(),
+                format(quasiStatic.last().deltaE).c_str(), format(dynamic.last().deltaE).c_str(), dynamicSamples, still,
+                format(quasiStatic.last().lambda).c_str(), format(dynamic.last().lambda).c_str());
+    EXPECT_LT(still, 0.005);
+    EXPECT_LT((quasiStatic.last().deltaE - dynamic.last().deltaE).norm(), 0.05);
+    EXPECT_LT((quasiStatic.last().deltaA - dynamic.last().deltaA).cwiseAbs().maxCoeff(), 1e-3);
+}
+
+TEST(SoftRobotsFinger, QuasiStaticAndDynamicEquilibriaAgree) {
+    SKIP_WITHOUT("softrobots-finger/finger.vtk");
+    expectStaticAndDynamicAgree("finger", "Finger/constraints", 15, 300, {});
+}
+
+TEST(SoftRobotsTrunk, QuasiStaticAndDynamicEquilibriaAgreeWithL0At20mm) {
+    SKIP_WITHOUT("softrobots-trunk/trunk.vtk");
+    expectStaticAndDynamicAgree("trunk", "Trunk/constraints", 25, 1500, {});
+}
+
+}  // namespace
