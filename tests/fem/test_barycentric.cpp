@@ -145,13 +145,14 @@ TEST(BarycentricEmbedding, OutsidePointUsesTheNearestTetrahedron) {
 }
 
 TEST(BarycentricEmbedding, OutsidePointUsesTheNearestCentroidLikeSofa) {
-    // A large tetrahedron and a small one beside it. The point is 0.40 mm outside the slanted face
-    // x + y + z = 10 of the large one, 3 mm from the small one, but nearer the small one's centroid
-    // (squared distances 12.1 against 48.5 mm^2): SOFA's rule binds it to the small one.
+    // A large tetrahedron and a small one beside it. The point is 0.58 mm outside the slanted face
+    // x + y + z = 10 of the large one (its projection falls inside the face), 3 mm from the small
+    // one, but nearer the small one's centroid (squared distances 12.2 against 47.3 mm^2): SOFA's
+    // rule binds it to the small one.
     const std::vector<Vec3> nodes = {{0, 0, 0}, {10, 0, 0}, {0, 10, 0}, {0, 0, 10},
                                      {12, 0, 0}, {13, 0, 0}, {12, 1, 0}, {12, 0, 1}};
     const std::vector<Tet> tets = {{0, 1, 2, 3}, {4, 5, 6, 7}};
-    const Vec3 p(9, 1.5, 0.2);
+    const Vec3 p(9, 1.5, 0.5);
     const double toLargeFace = (p.sum() - 10) / std::sqrt(3.0);
     const BarycentricEmbedding sofa(nodes, tets, {p}, 5);  // NearestCentroid is the default
     EXPECT_EQ(sofa.getTetrahedronIndex(0), 1);
