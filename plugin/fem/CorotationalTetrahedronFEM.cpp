@@ -265,6 +265,40 @@ void polarStiffness(const TetRest& r, const Lame& m, const Mat3& R, const Mat3& 
     writeElementBlocks(K, Ke);
 }
 
+// SOFA's corotational stiffness R K0 R^T in blocks: with h_a = R g_a (the columns of R Dm^-T),
+//   K_ab = V0 (lambda h_a h_b^T + mu h_b h_a^T + mu (h_a.h_b) I)
+// (K0_ab of LinearTetrahedronFEM.h with g rotated to h). Only blocks a <= b are computed.
+void rotatedLinearStiffness(const TetRest& r, const Lame& m, const Mat3& R, Mat12& Ke) {
+    const Mat3 hm = R * r.DmInv.transpose();
+    double h[3][3], hv[3][3];
+    SORO_UNROLL
+    for (int a = 0; a < 3; ++a)
+        SORO_UNROLL
+        for (int i = 0; i < 3; ++i) {
+            h[a][i] = hm(i, a);
+            hv[a][i] = r.volume * hm(i, a);
+        }
+    double K[3][3][3][3];  // [a][b][i][k]
+    SORO_UNROLL
+    for (int b = 0; b < 3; ++b)
+        SORO_UNROLL
+        for (int a = 0; a <= b; ++a) {
+            const double* hb = h[b];
+            const double* ha = hv[a];
+            const double d = m.mu * (ha[0] * hb[0] + ha[1] * hb[1] + ha[2] * hb[2]);
+            SORO_UNROLL
+            for (int i = 0; i < 3; ++i)
+                SORO_UNROLL
+                for (int k = 0; k < 3; ++k) {
+                    double v = m.lambda * ha[i] * hb[k] + m.mu * hb[i] * ha[k] + (i == k ? d : 0.0);
+                    if (a == b) v = 0.5 * (m.lambda + m.mu) * (ha[i] * hb[k] + ha[k] * hb[i]) + (i == k ? d : 0.0);
+                    K[a][b][i][k] = v;
+                    K[b][a][k][i] = v;
+                }
+        }
+    writeElementBlocks(K, Ke);
+}
+
 // Symmetric 3x3 inverse by cofactors.
 Mat3 inverseSymmetric(const Mat3& A) {
     const Mat3 C = cofactor(A);
@@ -425,12 +459,12 @@ bool largeStiffness(const TetRest& r, const Mat3& Q0, const Lame& m, const Mat3&
 
 }  // namespace
 
-CorotationalTetrahedronFEM::CorotationalTetrahedronFEM(TetElements elements, std::vector<Lame> lame, Method method)
-    : TetForceField(std::move(elements)), lame_(std::move(lame)), method_(method) {
+CorotationalTetrahedronFEM::CorotationalTetrahedronFEM(TetElements elements, std::vector<Lame> lame, Method method,
+                                                       Formulation formulation)
+    : TetForceField(std::move(elements)), lame_(std::move(lame)), method_(method), formulation_(formulation) {
     const TetElements& el = getElements();
     if (static_cast<int>(lame_.size()) != el.getNumElements())
         throw std::invalid_argument("CorotationalTetrahedronFEM: expected one Lame pair per element");
-    linear_ = std::make_unique<LinearTetrahedronFEM>(el, lame_);  // K0, for addPositiveStiffness
     // Rest edge frames (Large)
     restFrame_.resize(el.getNumElements());
     largeRest_.resize(el.getNumElements());
@@ -455,12 +489,17 @@ CorotationalTetrahedronFEM::CorotationalTetrahedronFEM(TetElements elements, std
 // The nodal forces [f1 f2 f3] = -V0 P Dm^-T, with Dm^-1 Q0 = U0^-1 and Dm^-1 [d1 d2] = the first
 // two columns of I, are
 //   [f1 f2 f3] = -V0 Q (sh U0^-T + [Z U2^-T, 0]),  f0 = -(f1 + f2 + f3):
-// about 150 flops per element against some 400 through F and P.
+// about 150 flops per element against some 400 through F and P. Sofa (kSofa) drops the rotation
+// derivative Z: [f1 f2 f3] = -V0 Q sh U0^-T, which is -R K0 (R^T x - x0) with R = Q Q0^T.
 void CorotationalTetrahedronFEM::addForce(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> f) const {
-    if (method_ != Method::Large) {
-        TetForceField::addForce(x, f);
-        return;
-    }
+    // Polar: R sigma(S - I) in both formulations (the Sofa force is the energy gradient there)
+    if (method_ != Method::Large) TetForceField::addForce(x, f);
+    else if (formulation_ == Formulation::Sofa) addLargeForce<true>(x, f);
+    else addLargeForce<false>(x, f);
+}
+
+template <bool kSofa>
+void CorotationalTetrahedronFEM::addLargeForce(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> f) const {
     const TetElements& el = getElements();
     el.checkSize(x.size(), "addForce: x");
     el.checkSize(f.size(), "addForce: f");
@@ -503,16 +542,19 @@ void CorotationalTetrahedronFEM::addForce(const Eigen::Ref<const Eigen::VectorXd
         const double tr = m.lambda * (f11 + f22 + f33 - 3);
         const double s11 = 2 * m.mu * (f11 - 1) + tr, s22 = 2 * m.mu * (f22 - 1) + tr, s33 = 2 * m.mu * (f33 - 1) + tr;
         const double s12 = m.mu * f12, s13 = m.mu * f13, s23 = m.mu * f23;
-        // Z from N = Fh sh: Z10 = N10 - N01, Z20 = N20 - N02, Z21 = N21 - N12
-        const double z10 = f22 * s12 + f23 * s13 - (f11 * s12 + f12 * s22 + f13 * s23);
-        const double z20 = f33 * s13 - (f11 * s13 + f12 * s23 + f13 * s33);
-        const double z21 = f33 * s23 - (f22 * s23 + f23 * s33);
-        // S = sh U0^-T + [Z U2^-T, 0]; U0^-T is lower triangular; row 0 of Z U2^-T is zero
-        const double S[3][3] = {
-            {s11 * w[0] + s12 * w[1] + s13 * w[2], s12 * w[3] + s13 * w[4], s13 * w[5]},
-            {s12 * w[0] + s22 * w[1] + s23 * w[2] + z10 / u11, s22 * w[3] + s23 * w[4], s23 * w[5]},
-            {s13 * w[0] + s23 * w[1] + s33 * w[2] + z20 / u11 - z21 * u12 / (u11 * u22), s23 * w[3] + s33 * w[4] + z21 / u22,
-             s33 * w[5]}};
+        // S = sh U0^-T (+ [Z U2^-T, 0] for Energy); U0^-T is lower triangular
+        double S[3][3] = {{s11 * w[0] + s12 * w[1] + s13 * w[2], s12 * w[3] + s13 * w[4], s13 * w[5]},
+                          {s12 * w[0] + s22 * w[1] + s23 * w[2], s22 * w[3] + s23 * w[4], s23 * w[5]},
+                          {s13 * w[0] + s23 * w[1] + s33 * w[2], s23 * w[3] + s33 * w[4], s33 * w[5]}};
+        if (!kSofa) {
+            // Z from N = Fh sh: Z10 = N10 - N01, Z20 = N20 - N02, Z21 = N21 - N12; row 0 of Z U2^-T is zero
+            const double z10 = f22 * s12 + f23 * s13 - (f11 * s12 + f12 * s22 + f13 * s23);
+            const double z20 = f33 * s13 - (f11 * s13 + f12 * s23 + f13 * s33);
+            const double z21 = f33 * s23 - (f22 * s23 + f23 * s33);
+            S[1][0] += z10 / u11;
+            S[2][0] += z20 / u11 - z21 * u12 / (u11 * u22);
+            S[2][1] += z21 / u22;
+        }
         // [f1 f2 f3] = -V0 Q S
         double sum[3] = {0, 0, 0};
         SORO_UNROLL
@@ -530,13 +572,13 @@ void CorotationalTetrahedronFEM::addForce(const Eigen::Ref<const Eigen::VectorXd
 
 CorotationalTetrahedronFEM::CorotationalTetrahedronFEM(const std::vector<Vec3>& rest, const std::vector<Tet>& tets,
                                                        const ElementValues& E, const ElementValues& nu,
-                                                       Method method)
-    : CorotationalTetrahedronFEM(TetElements(rest, tets), lameFromYoungPoisson(E, nu, tets.size()), method) {}
+                                                       Method method, Formulation formulation)
+    : CorotationalTetrahedronFEM(TetElements(rest, tets), lameFromYoungPoisson(E, nu, tets.size()), method, formulation) {}
 
 CorotationalTetrahedronFEM::CorotationalTetrahedronFEM(const Eigen::VectorXd& rest, const std::vector<Tet>& tets,
                                                        const ElementValues& E, const ElementValues& nu,
-                                                       Method method)
-    : CorotationalTetrahedronFEM(TetElements(rest, tets), lameFromYoungPoisson(E, nu, tets.size()), method) {}
+                                                       Method method, Formulation formulation)
+    : CorotationalTetrahedronFEM(TetElements(rest, tets), lameFromYoungPoisson(E, nu, tets.size()), method, formulation) {}
 
 bool CorotationalTetrahedronFEM::useEdgeFrame(int e, const Mat3& F) const {
     if (method_ != Method::Large) return false;
@@ -563,10 +605,22 @@ double CorotationalTetrahedronFEM::calcEnergyDensity(int e, const Mat3& F) const
     return hookeEnergyDensity(calcElementRotation(e, F).transpose() * F - Mat3::Identity(), lame_[e]);
 }
 
+Mat3 CorotationalTetrahedronFEM::calcSofaFirstPiola(int e, const Mat3& R, const Mat3& F) const {
+    // P = R sigma(sym(R^T F - I)): the nodal forces -V0 P g_a are -R K0 (R^T x - x0)
+    return R * hookeStress<Mat3>(R.transpose() * F - Mat3::Identity(), lame_[e]);
+}
+
+void CorotationalTetrahedronFEM::calcRotatedLinearStiffness(int e, const Mat3& R, Mat12& Ke) const {
+    rotatedLinearStiffness(getElements().getRest(e), lame_[e], R, Ke);
+}
+
 Mat3 CorotationalTetrahedronFEM::calcFirstPiola(int e, const Mat3& F) const {
-    // Large: closed-form gradient including dR/dF
-    if (useEdgeFrame(e, F)) return largeFirstPiola<double>(F, getElements().getRest(e).Dm, restFrame_[e], lame_[e]);
-    // Polar: P = R sigma(S - I)
+    const bool edgeFrame = useEdgeFrame(e, F);
+    // Sofa, Large: R sigma(sym H) with R = Q Q0^T, without the derivative of R
+    if (edgeFrame && formulation_ == Formulation::Sofa) return calcSofaFirstPiola(e, calcElementRotation(e, F), F);
+    // Energy, Large: closed-form gradient including dR/dF
+    if (edgeFrame) return largeFirstPiola<double>(F, getElements().getRest(e).Dm, restFrame_[e], lame_[e]);
+    // Polar (both formulations, and Large's fallback): P = R sigma(S - I)
     const Polar p = calcPolar(F);
     return p.R * hookeStress<Mat3>(p.S - Mat3::Identity(), lame_[e]);
 }
@@ -574,6 +628,14 @@ Mat3 CorotationalTetrahedronFEM::calcFirstPiola(int e, const Mat3& F) const {
 Mat9 CorotationalTetrahedronFEM::calcTangent(int e, const Mat3& F) const {
     const Lame& m = lame_[e];
     Mat9 A;
+    if (formulation_ == Formulation::Sofa) {
+        // dP = R C(R^T dF) at frozen R: A = (I x R) C (I x R^T), block by block
+        const Mat3 R = calcElementRotation(e, F);
+        const Mat9 C = hookeTangent(m);
+        for (int J = 0; J < 3; ++J)
+            for (int L = 0; L < 3; ++L) A.block<3, 3>(3 * J, 3 * L) = R * C.block<3, 3>(3 * J, 3 * L) * R.transpose();
+        return A;
+    }
     if (useEdgeFrame(e, F)) {
         // Large: forward-mode AD of P over the 9 entries of F, A(iJ, kL) = dP_iJ / dF_kL
         using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, 9, 1>>;
@@ -612,6 +674,10 @@ Mat9 CorotationalTetrahedronFEM::calcTangent(int e, const Mat3& F) const {
 }
 
 void CorotationalTetrahedronFEM::calcElementStiffnessMatrix(int e, const Mat3& F, Mat12& Ke) const {
+    if (formulation_ == Formulation::Sofa) {
+        calcRotatedLinearStiffness(e, calcElementRotation(e, F), Ke);  // R K0 R^T
+        return;
+    }
     const TetRest& r = getElements().getRest(e);
     const Lame& m = lame_[e];
     if (useEdgeFrame(e, F)) {
@@ -641,6 +707,13 @@ void CorotationalTetrahedronFEM::calcElementStiffnessMatrix(int e, const Mat3& F
 }
 
 void CorotationalTetrahedronFEM::calcElementForceAndStiffness(int e, const Mat3& F, Mat3& P, Mat12& Ke) const {
+    if (formulation_ == Formulation::Sofa) {
+        // One rotation for P = R sigma(sym(R^T F - I)) and K_e = R K0 R^T (Polar: R^T F = S)
+        const Mat3 R = calcElementRotation(e, F);
+        P = calcSofaFirstPiola(e, R, F);
+        calcRotatedLinearStiffness(e, R, Ke);
+        return;
+    }
     if (useEdgeFrame(e, F) && largeStiffness(getElements().getRest(e), restFrame_[e], lame_[e], F, Ke, &P)) return;
     TetForceField::calcElementForceAndStiffness(e, F, P, Ke);
 }
@@ -650,23 +723,14 @@ double CorotationalTetrahedronFEM::calcElementVonMises(int e, const Mat3& F) con
 }
 
 void CorotationalTetrahedronFEM::addPositiveStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, ElementMatrixSink& K) const {
-    // K0_e from the linear model of the same elements, rotated element by element.
-    struct Rotated : ElementMatrixSink {
-        const CorotationalTetrahedronFEM& field;
-        const Eigen::Ref<const Eigen::VectorXd>& x;
-        ElementMatrixSink& target;
-        int element = 0;
-        Rotated(const CorotationalTetrahedronFEM& f, const Eigen::Ref<const Eigen::VectorXd>& positions, ElementMatrixSink& t)
-            : field(f), x(positions), target(t) {}
-        void addElementMatrix(const Tet& nodes, const Mat12& K0) override {
-            const Mat3 R = field.calcRotation(x, element++);
-            Mat12 RK0Rt;
-            for (int a = 0; a < 4; ++a)
-                for (int b = 0; b < 4; ++b) RK0Rt.block<3, 3>(3 * a, 3 * b) = R * K0.block<3, 3>(3 * a, 3 * b) * R.transpose();
-            target.addElementMatrix(nodes, RK0Rt);
-        }
-    } rotated(*this, x, K);
-    linear_->addStiffness(getElements().getRestVector(), rotated);
+    const TetElements& el = getElements();
+    el.checkSize(x.size(), "addPositiveStiffness: x");
+    // R K0_e R^T element by element (both formulations)
+    Mat12 Ke;
+    for (int e = 0; e < el.getNumElements(); ++e) {
+        calcRotatedLinearStiffness(e, calcElementRotation(e, el.calcDeformationGradient(x, e)), Ke);
+        K.addElementMatrix(el.getTet(e), Ke);
+    }
 }
 
 }  // namespace soro::fem

@@ -1,11 +1,29 @@
 #pragma once
 // Corotational linear elasticity on linear tetrahedra (SOFA's TetrahedronFEMForceField methods
-// "large" and "polar"), with forces that are the exact gradient of the energy and the consistent
-// (exact) tangent stiffness. Numerics layer, no Simbody.
+// "large" and "polar"), in two formulations. Numerics layer, no Simbody.
 //
-// Each element has a rotation R(x) and the linear energy of its unrotated displacement:
+// Each element has a rotation R(x) (Method, below) and the linear stiffness K0_e of
+// LinearTetrahedronFEM.h; x_e are its current nodes, x0_e its rest nodes, u_e = R^T x_e - x0_e
+// its unrotated displacement (translations drop out: K0_e annihilates them).
+//
+// Formulation::Sofa (SOFA's TetrahedronFEMForceField, what the scene component uses by default):
+//   f_e = -R K0_e (R^T x_e - x0_e),  i.e. P = R sigma(sym H), H = R^T F - I,  f_a = -V0 P g_a
+//   K_e = R K0_e R^T                 (R held fixed: no derivative of R; symmetric PSD), in
+//         blocks K_ab = V0 (lambda h_a h_b^T + mu h_b h_a^T + mu (h_a.h_b) I), h_a = R g_a
+//   W_e = 1/2 u_e^T K0_e u_e         (calcEnergy: the corotated energy)
+// For Large this force is NOT the gradient of W (nor of any energy): W is a reporting quantity,
+// hasPotential() is false, and K_e is not the Jacobian of f (it omits the rotation terms), so
+// Newton converges linearly. For Polar the force equals the gradient of W (see below; hasPotential()
+// is true) and only the tangent is approximate. Cost: one rotation and one rotated K0 per element.
+//
+// Formulation::Energy (energy-consistent): the same W_e, with the force its exact gradient and
+// the stiffness its exact Hessian, including the derivative of R (Newton converges quadratically,
+// forces conserve energy; the tangent can be indefinite under strong compression, where
+// addPositiveStiffness = R K0_e R^T serves). Cost: the rotation derivative terms (Large: about
+// twice the force and stiffness time of Sofa, see docs/fem.md).
 //   W_e = 1/2 (R^T x_e - x0_e)^T K0_e (R^T x_e - x0_e) = V0 psi_Hooke(H),  H = R^T F - I
-// (K0_e is the linear stiffness of LinearTetrahedronFEM.h; translations drop out).
+// The rotations below (Polar, Large, the fallback) are those of both formulations; the
+// derivatives dP, Omega, Z and the closed-form blocks are the Energy formulation's.
 //
 // Polar: F = R S, the polar decomposition (det R = +1; for det F <= 0 the SVD F = U Sigma V^T is
 // used with the sign of the smallest singular value flipped, R = U diag(1,1,-1) V^T, so S may have
@@ -36,36 +54,45 @@
 // tangent is tabulated in the element frames on the 9 unit directions of Q^T dF Q0 Fh^-1 and
 // contracted with the frame gradients (the AD tangent is used where Fh has a diagonal entry below
 // 1e-3: nearly flat elements). Both equal the contraction of calcTangent to round-off.
-// Von Mises stress: of the corotated small-strain stress sigma(sym H) (rotation invariant).
-#include "fem/LinearTetrahedronFEM.h"
+// Von Mises stress (both formulations): of the corotated small-strain stress sigma(sym H)
+// (rotation invariant).
 #include "fem/TetForceField.h"
-
-#include <memory>
 
 namespace soro::fem {
 
 class CorotationalTetrahedronFEM : public TetForceField {
 public:
     enum class Method { Large, Polar };
+    enum class Formulation { Sofa, Energy };  // see the top of this header
 
     // One Lame pair per element (see Material.h). Throws std::invalid_argument on a size mismatch.
-    CorotationalTetrahedronFEM(TetElements elements, std::vector<Lame> lame, Method method);
+    // Without a formulation: Energy (the numerics layer's historical model; the scene component
+    // TetrahedronFEMForceField passes Sofa by default).
+    CorotationalTetrahedronFEM(TetElements elements, std::vector<Lame> lame, Method method,
+                               Formulation formulation = Formulation::Energy);
     // From rest positions (mm), tetrahedra, E (kPa) and nu: one value or one per element.
     CorotationalTetrahedronFEM(const std::vector<Vec3>& rest, const std::vector<Tet>& tets,
-                               const ElementValues& youngModulus, const ElementValues& poissonRatio, Method method);
+                               const ElementValues& youngModulus, const ElementValues& poissonRatio, Method method,
+                               Formulation formulation = Formulation::Energy);
     // Same with the rest positions as a flat 3n vector (mm).
     CorotationalTetrahedronFEM(const Eigen::VectorXd& rest, const std::vector<Tet>& tets,
-                               const ElementValues& youngModulus, const ElementValues& poissonRatio, Method method);
+                               const ElementValues& youngModulus, const ElementValues& poissonRatio, Method method,
+                               Formulation formulation = Formulation::Energy);
 
     Method getMethod() const { return method_; }
+    Formulation getFormulation() const { return formulation_; }
+    // false only for Sofa with Large, whose force is not the gradient of calcEnergy.
+    bool hasPotential() const override { return !(formulation_ == Formulation::Sofa && method_ == Method::Large); }
     const std::vector<Lame>& getLame() const { return lame_; }
     // Rotation R of element e at positions x (3n).
     Mat3 calcRotation(const Eigen::Ref<const Eigen::VectorXd>& x, int e) const;
     // SOFA's corotational tangent R K0 R^T per element (positive semi-definite; the exact tangent
-    // without the derivative of R), used where the exact one is indefinite.
+    // without the derivative of R), used where the exact one is indefinite. For Sofa, the same as
+    // addStiffness.
     void addPositiveStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, ElementMatrixSink& K) const override;
     // Large: the forces in the element frames, fused over each element (see the .cpp); the same
-    // P as calcFirstPiola to round-off. Polar: the default.
+    // P as calcFirstPiola to round-off (Sofa: without the rotation-derivative term). Polar: the
+    // default (the same force in both formulations).
     void addForce(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> f) const override;
 
 protected:
@@ -73,19 +100,26 @@ protected:
     Mat3 calcFirstPiola(int e, const Mat3& F) const override;
     Mat9 calcTangent(int e, const Mat3& F) const override;
     double calcElementVonMises(int e, const Mat3& F) const override;
-    // K_e in closed form (Polar: structured R K0 R^T plus the rotation terms; Large: the tangent of
-    // the edge frame in the element's frames), equal to contracting calcTangent.
+    // K_e in closed form (Energy, Polar: structured R K0 R^T plus the rotation terms; Energy, Large:
+    // the tangent of the edge frame in the element's frames; Sofa: R K0 R^T), equal to contracting
+    // calcTangent.
     void calcElementStiffnessMatrix(int e, const Mat3& F, Mat12& Ke) const override;
-    // Large: P from the quantities of the stiffness (P = Q (sh Q0^T + Z U2^-T [d1 d2]^T), sh the
-    // corotated stress in the element frames); otherwise the default.
+    // Energy, Large: P from the quantities of the stiffness (P = Q (sh Q0^T + Z U2^-T [d1 d2]^T), sh
+    // the corotated stress in the element frames); Sofa: one rotation for both; otherwise the default.
     void calcElementForceAndStiffness(int e, const Mat3& F, Mat3& P, Mat12& Ke) const override;
 
 private:
     bool useEdgeFrame(int e, const Mat3& F) const;  // Large and not degenerate
     Mat3 calcElementRotation(int e, const Mat3& F) const;
+    // Sofa: P = R sigma(sym(R^T F - I)) and K_e = R K0_e R^T for the rotation R of F.
+    Mat3 calcSofaFirstPiola(int e, const Mat3& R, const Mat3& F) const;
+    void calcRotatedLinearStiffness(int e, const Mat3& R, Mat12& Ke) const;
+    template <bool kSofa>
+    void addLargeForce(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> f) const;
 
     std::vector<Lame> lame_;
     Method method_;
+    Formulation formulation_;
     std::vector<Mat3> restFrame_;                   // Q0 per element (Large)
     // Large, per element for addForce: U0^-1 (upper triangular, Dm = Q0 U0) as (11, 12, 13, 22,
     // 23, 33), V0, and the squared |e1|, |e1 x e2| below which the edge frame is degenerate
@@ -95,7 +129,6 @@ private:
         double volume, e1Min2, nMin2;
     };
     std::vector<LargeRest> largeRest_;
-    std::unique_ptr<LinearTetrahedronFEM> linear_;  // the same elements, linear: K0_e
 };
 
 }  // namespace soro::fem

@@ -39,11 +39,17 @@ void TetrahedronFEMForceField::init(Scene& scene) {
     checkPerElement(*this, youngModulus, elements.getNumElements());
     checkPerElement(*this, poissonRatio, elements.getNumElements());
     std::vector<fem::Lame> lame = fem::lameFromYoungPoisson(youngModulus.get(), poissonRatio.get(), elements.getNumElements());
-    if (method.get() == "small") forceField_ = std::make_unique<fem::LinearTetrahedronFEM>(std::move(elements), lame);
-    else
-        forceField_ = std::make_unique<fem::CorotationalTetrahedronFEM>(
-            std::move(elements), lame,
-            method.get() == "large" ? fem::CorotationalTetrahedronFEM::Method::Large : fem::CorotationalTetrahedronFEM::Method::Polar);
+    // The choices, parsed once
+    using Co = fem::CorotationalTetrahedronFEM;
+    const Co::Formulation kind = formulation.get() == "energy" ? Co::Formulation::Energy : Co::Formulation::Sofa;
+    if (method.get() == "small") {
+        if (kind != Co::Formulation::Sofa)
+            fail(formulation, "method=\"small\" has no corotational formulation: remove formulation=\"" + formulation.get() +
+                                  "\" or use method=\"large\" or \"polar\"");
+        forceField_ = std::make_unique<fem::LinearTetrahedronFEM>(std::move(elements), lame);
+        return;
+    }
+    forceField_ = std::make_unique<Co>(std::move(elements), lame, method.get() == "large" ? Co::Method::Large : Co::Method::Polar, kind);
 }
 
 void TetrahedronHyperelasticFEMForceField::init(Scene& scene) {

@@ -3,7 +3,10 @@
 //   method="small": small strain, K constant;
 //   method="large": corotational, element rotation from the deformed edge frame;
 //   method="polar": corotational, element rotation from the polar decomposition F = R S.
-// Forces are the exact gradient of the energy and the stiffness its exact Hessian (docs/fem.md).
+// formulation (large, polar) = "sofa": SOFA's force f_e = -R K0_e (R^T x_e - x0_e) and tangent
+// R K0_e R^T (for "large" the force is not the gradient of an energy); "energy": the exact
+// gradient of the corotated energy and its exact Hessian, including the derivative of R
+// (docs/fem.md). method="small" takes no formulation.
 // youngModulus (kPa) and poissonRatio (in [0, 0.5)) are one value or one per tetrahedron.
 #include "core/Component.h"
 #include "softbody/SoftBodyParts.h"
@@ -16,6 +19,13 @@ class TetrahedronFEMForceField : public Component, public SoftForceField {
 public:
     Attr<std::string> method{this, "method", "large", "", "small (linear), large (corotational, edge frame) or polar (corotational, polar decomposition)",
                              Check().oneOf({"small", "large", "polar"})};
+    Attr<std::string> formulation{this, "formulation", "sofa", "",
+                                  "large and polar: sofa (SOFA's force -R K0 (R^T x - x0) and tangent R K0 R^T: gives SOFA's "
+                                  "equilibrium on scenes ported from SOFA; cheaper; for large the force has no potential and "
+                                  "Newton converges linearly) or energy (exact gradient and Hessian of the corotated energy, "
+                                  "derivative of R included: quadratic Newton convergence and energy-conserving dynamics, at "
+                                  "the cost of the rotation terms; its tangent can be indefinite under strong compression)",
+                                  Check().oneOf({"sofa", "energy"})};
     Attr<std::vector<double>> youngModulus{this, "youngModulus", {}, "kPa", "Young's modulus E: one value or one per tetrahedron", Check().required().positive()};
     Attr<std::vector<double>> poissonRatio{this, "poissonRatio", {0.3}, "", "Poisson ratio: one value or one per tetrahedron, in [0, 0.5)",
                                            Check().atLeast(0.0).lessThan(0.5)};

@@ -1,5 +1,6 @@
 soro_add_numerics_test(fem_tests soro_fem
   test_derivatives.cpp
+  test_corotational_sofa.cpp
   test_force_fields.cpp
   test_patch.cpp
   test_mass.cpp
@@ -11,3 +12,5 @@ soro_add_numerics_test(fem_tests soro_fem
 )
 # test_sparse_solver.cpp calls libgomp directly (a parallel region that is not CHOLMOD's).
 target_link_libraries(fem_tests PRIVATE gomp)
+# test_corotational_sofa.cpp reads the SoftRobots Trunk mesh.
+target_link_libraries(fem_tests PRIVATE soro_mesh)
