@@ -1,5 +1,6 @@
 #include "fem/HyperelasticTetrahedronFEM.h"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <cmath>
 #include <limits>
@@ -95,6 +96,26 @@ Mat9 HyperelasticTetrahedronFEM::calcTangent(int e, const Mat3& F) const {
                                                a * 2.0 / 3.0 * (F(i, Jc) * H(k, L) + H(i, Jc) * F(k, L)) +
                                                cHH * H(i, Jc) * H(k, L) + cSwap * H(i, L) * H(k, Jc);
     return A;
+}
+
+void HyperelasticTetrahedronFEM::addPositiveStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, ElementMatrixSink& K) const {
+    const TetElements& el = getElements();
+    el.checkSize(x.size(), "addPositiveStiffness: x");
+    Mat12 Ke;
+    Eigen::SelfAdjointEigenSolver<Mat12> eigen;
+    for (int e = 0; e < el.getNumElements(); ++e) {
+        calcElementStiffnessMatrix(e, el.calcDeformationGradient(x, e), Ke);
+        // K_e+ = V max(Lambda, 0) V^T; K_e itself where no eigenvalue is negative beyond the
+        // round-off of the three null translations
+        eigen.compute(Ke);
+        const auto& l = eigen.eigenvalues();
+        if (l.minCoeff() < -1e-12 * l.cwiseAbs().maxCoeff()) {
+            const Mat12& V = eigen.eigenvectors();
+            Ke.noalias() = V * l.cwiseMax(0.0).asDiagonal() * V.transpose();
+            Ke = 0.5 * (Ke + Ke.transpose()).eval();
+        }
+        K.addElementMatrix(el.getTet(e), Ke);
+    }
 }
 
 double HyperelasticTetrahedronFEM::calcElementVonMises(int e, const Mat3& F) const {

@@ -19,6 +19,15 @@
 //   dP_iM/dF_kL = d_ik S_ML + mu ((F F^T)_ik d_ML + F_iL F_kM) + lambda F_iM F_kL
 // Defined for every F (it does not resist inversion; its tangent is indefinite under compression).
 //
+// Positive tangent (addPositiveStiffness, what Newton uses where the exact tangent is indefinite:
+// StVK under compression, NeoHookean beyond its stability range): the element-wise projection of
+// each 12x12 element Hessian K_e onto the positive semi-definite cone,
+//   K_e = V diag(l_1..l_12) V^T (Eigen::SelfAdjointEigenSolver),  K_e+ = V diag(max(l_i, 0)) V^T,
+// the nearest PSD matrix to K_e in the Frobenius norm; K_e+ = K_e (unchanged) where no eigenvalue
+// is below -1e-12 max|l_i| (the round-off of the three null translations). The
+// sum of the K_e+ is PSD, so the Newton direction K+ dx = r is a descent direction of the total
+// potential wherever K+ is definite on the free DOFs. Cost: one 12x12 eigensolve per element.
+//
 // Both reduce to linear elasticity at F = I: the tangent at rest equals Hooke's C (lambda =
 // K - 2mu/3). Von Mises stress: of the Cauchy stress sigma = P F^T / J (+infinity if J <= 0).
 #include "fem/TetForceField.h"
@@ -41,6 +50,9 @@ public:
 
     Material getMaterial() const { return material_; }
     const std::vector<Lame>& getLame() const { return lame_; }
+    // The sum of the element-wise PSD projections K_e+ (above). Throws InvertedElementError as
+    // addStiffness does (NeoHookean).
+    void addPositiveStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, ElementMatrixSink& K) const override;
     // Index of the first element with det F <= 0 at x, or -1.
     int findInvertedElement(const Eigen::Ref<const Eigen::VectorXd>& x) const;
 

@@ -1,6 +1,7 @@
 soro_add_numerics_test(fem_tests soro_fem
   test_derivatives.cpp
   test_corotational_sofa.cpp
+  test_positive_stiffness.cpp
   test_force_fields.cpp
   test_patch.cpp
   test_mass.cpp
