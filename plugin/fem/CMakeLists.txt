@@ -14,6 +14,7 @@ soro_numerics_library(soro_fem
   SoftBodyModel.cpp
   StaticNewton.cpp
   ImplicitEuler.cpp
+  Continuation.cpp
   BarycentricEmbedding.cpp
   CableGeometry.cpp
   BoxQP.cpp
