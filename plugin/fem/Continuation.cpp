@@ -62,7 +62,7 @@ std::string AdaptiveContinuation::describe() const {
 
 NewtonIterationResult iterateNewton(NewtonSystem& system, Eigen::VectorXd& x, const NewtonIterationSettings& settings) {
     NewtonIterationResult result;
-    Eigen::VectorXd G, dx, trial, trialG;
+    Eigen::VectorXd G, dx, trial, trialG, simplified;
     const auto fail = [&](NewtonOutcome outcome, std::string message) {
         result.outcome = outcome;
         result.message = std::move(message);
@@ -148,6 +148,10 @@ NewtonIterationResult iterateNewton(NewtonSystem& system, Eigen::VectorXd& x, co
                 }
             }
         } else {
+            // Natural monotonicity (Deuflhard): the simplified Newton correction J(x_i)^-1 G(trial),
+            // with the factor at hand, shrinks. Unlike ||G||, it lets a good full step through
+            // whose residual grows on the way (large rotations).
+            const double correction = dx.norm();
             for (int k = 0; k < kTrials && !accepted; ++k, alpha *= 0.5) {
                 trial = x + alpha * dx;
                 try {
@@ -156,7 +160,13 @@ NewtonIterationResult iterateNewton(NewtonSystem& system, Eigen::VectorXd& x, co
                     continue;
                 }
                 const double trialNorm = trialG.norm();
-                accepted = std::isfinite(trialNorm) && (trialNorm <= (1.0 - kArmijo * alpha) * norm || trialNorm <= settings.tolerance);
+                if (!std::isfinite(trialNorm)) continue;
+                if (trialNorm <= settings.tolerance) {
+                    accepted = true;
+                    break;
+                }
+                system.solveTangent(trialG, simplified);
+                accepted = simplified.norm() <= (1.0 - 0.25 * alpha) * correction;
             }
             if (accepted) {
                 x.swap(trial);
@@ -168,7 +178,7 @@ NewtonIterationResult iterateNewton(NewtonSystem& system, Eigen::VectorXd& x, co
             if (iteration >= settings.minIterations && norm <= kFloorFactor * settings.tolerance) return result;
             return fail(NewtonOutcome::LineSearchFailed,
                         iterationText() + "no step along the Newton direction decreases the " +
-                            (potential ? "total potential" : "residual norm") + " (line search, down to 1/512 of the step)");
+                            (potential ? "potential" : "simplified Newton correction") + " (line search, down to 1/512 of the step)");
         }
     }
 }

@@ -16,7 +16,10 @@
 //   - the potential Phi where the system has one (G = -grad Phi): Armijo
 //       Phi(x + a dx) <= Phi(x) - 1e-4 a G.dx + 1e3 eps |Phi|_mag
 //     (|Phi|_mag: the size of the terms summed in Phi, the last term its round-off);
-//   - otherwise the residual norm: ||G(x + a dx)|| <= (1 - 1e-4 a) ||G(x)||, or already converged.
+//   - otherwise Deuflhard's natural monotonicity test: the simplified Newton correction with the
+//     factor at hand shrinks, ||J(x)^-1 G(x + a dx)|| <= (1 - a/4) ||dx||, or the trial is
+//     converged. (A monotone ||G|| crawls where a good full step makes the residual grow on the
+//     way, as under large rotations: a NeoHookean beam took 1e3 iterations instead of 14.)
 // A trial state where an element is undefined (Phi = +inf, G throws InvertedElementError) is
 // backed off like a rejected one. Convergence tests (from the StaticSolver of SOFA, plus a floor):
 //   ||G|| <= tolerance, or a full step with ||dx||_inf <= correctionTolerance (mm), or

@@ -1,7 +1,9 @@
 #include "fem/ImplicitEuler.h"
 
+#include "fem/Continuation.h"
 #include "fem/TetForceField.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -63,9 +65,9 @@ Eigen::VectorXd ImplicitEuler::applyPointMasses(const Eigen::VectorXd& u) const 
     return out;
 }
 
-void ImplicitEuler::addMassAndDamping(double h) {
-    const double massFactor = 1.0 / (h * h) + settings_.rayleighMass / h, stiffnessFactor = 1.0 + settings_.rayleighStiffness / h;
-    A_.scale(stiffnessFactor);
+void ImplicitEuler::addMassAndDamping(double h, double stiffnessFactor) {
+    const double massFactor = 1.0 / (h * h) + settings_.rayleighMass / h;
+    if (stiffnessFactor != 1.0) A_.scale(stiffnessFactor);
     if (consistentMass_) A_.addScaled(massFactor, *consistentMass_);
     else A_.addDiagonal(model_.lumpedMass, massFactor);
     for (const PointMass& p : pointMasses_) {
@@ -82,18 +84,35 @@ void ImplicitEuler::calcInternalForce(const Eigen::VectorXd& x, Eigen::VectorXd&
     else model_.calcInternalForce(x, f);
 }
 
+void ImplicitEuler::factorSystem(const Eigen::VectorXd& x, double h, double stiffnessFactor, const NewtonReport& report) {
+    try {
+        addMassAndDamping(h, stiffnessFactor);
+        try {
+            solver_.factorize(A_);
+        } catch (const NotPositiveDefiniteError&) {
+            // The exact tangent is indefinite here (e.g. corotational elements under strong
+            // compression): the step goes on with the force fields' positive approximations.
+            ++positiveTangentFactorizations_;
+            model_.assembleStiffness(x, 1.0, A_, true);
+            addMassAndDamping(h, 1.0 + settings_.rayleighStiffness / h);
+            solver_.factorize(A_);
+        }
+    } catch (const NotPositiveDefiniteError& e) {
+        throw NewtonError(std::string("the implicit Euler system matrix is not positive definite (") + e.what() + ")", report);
+    } catch (const InvertedElementError& e) {
+        throw NewtonError(std::string("implicit Euler: ") + e.what(), report);
+    }
+}
+
 void ImplicitEuler::factorAt(const Eigen::VectorXd& x, double h) {
     factoredAt_.resize(0);
     try {
         model_.assembleStiffnessAndForce(x, A_, forceAtFactor_);
-        addMassAndDamping(h);
-        solver_.factorize(A_);
-        factoredAt_ = x;
-    } catch (const NotPositiveDefiniteError& e) {
-        throw NewtonError(std::string("the implicit Euler system matrix is not positive definite (") + e.what() + ")", {});
     } catch (const InvertedElementError& e) {
         throw NewtonError(std::string("implicit Euler: ") + e.what(), {});
     }
+    factorSystem(x, h, 1.0 + settings_.rayleighStiffness / h, {});
+    factoredAt_ = x;
 }
 
 void ImplicitEuler::stepWithHeldFactor(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& externalForce,
@@ -115,35 +134,116 @@ void ImplicitEuler::stepWithHeldFactor(Eigen::VectorXd& x, Eigen::VectorXd& v, c
 }
 
 void ImplicitEuler::step(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& externalForce, double h) {
-    const double alpha = settings_.rayleighMass, beta = settings_.rayleighStiffness;
-    const double massFactor = 1.0 / (h * h) + alpha / h;
     Eigen::VectorXd fext = externalForce;
     model_.zeroFixed(fext);
-    const double scale = std::max(fext.norm(), 1.0);
-    Eigen::VectorXd xNew = x, f, R, dx;
+    if (settings_.newtonIterations > 1) return stepNewton(x, v, fext, h);
+    // The linearized step: A(x_n) dx = R(x_n) = f_ext + f_int(x_n) + M v_n / h.
+    Eigen::VectorXd f, R;
     NewtonReport report;
     try {
-        for (int iteration = 1; iteration <= settings_.newtonIterations; ++iteration) {
-            // R(x) = f_ext + f_int(x) - beta K (x - x_n)/h - M ((1/h^2 + alpha/h)(x - x_n) - v_n/h)
-            model_.assembleStiffnessAndForce(xNew, A_, f);
-            Eigen::VectorXd u = xNew - x;
-            Eigen::VectorXd Ku = A_.getUpperView().selfadjointView<Eigen::Upper>() * u;
-            R = fext + f - (beta / h) * Ku - applyMass(massFactor * u - v / h);
-            if (!pointMasses_.empty()) R -= applyPointMasses(u / (h * h) - v / h);
-            model_.zeroFixed(R);
-            report.residualHistory.push_back(R.norm());
-            if (iteration > 1 && R.norm() <= settings_.residualTolerance * scale) break;
-            ++report.iterations;
-            addMassAndDamping(h);
-            solver_.factorize(A_);
-            dx = solver_.solve(R);
-            xNew += dx;
-        }
-    } catch (const NotPositiveDefiniteError& e) {
-        throw NewtonError(std::string("the implicit Euler system matrix is not positive definite (") + e.what() + ")", report);
+        model_.assembleStiffnessAndForce(x, A_, f);
     } catch (const InvertedElementError& e) {
         throw NewtonError(std::string("implicit Euler: ") + e.what(), report);
     }
+    R = fext + f - applyMass(-v / h);
+    if (!pointMasses_.empty()) R -= applyPointMasses(-v / h);
+    model_.zeroFixed(R);
+    report.residualHistory.push_back(R.norm());
+    report.iterations = 1;
+    factorSystem(x, h, 1.0 + settings_.rayleighStiffness / h, report);
+    const Eigen::VectorXd dx = solver_.solve(R);
+    v = dx / h;
+    model_.zeroFixed(v);
+    x += dx;
+}
+
+// R(x) of the step and its incremental potential (ImplicitEuler.h), with K(x_n) in the damping.
+class ImplicitEuler::System : public NewtonSystem {
+public:
+    System(ImplicitEuler& euler, const Eigen::VectorXd& x, const Eigen::VectorXd& v, const Eigen::VectorXd& fext, double h)
+        : e_(euler), x_(x), v_(v), fext_(fext), h_(h), massFactor_(1.0 / (h * h) + euler.settings_.rayleighMass / h),
+          dampingFactor_(euler.settings_.rayleighStiffness / h), Mv_(euler.applyMass(v)) {
+        if (!e_.pointMasses_.empty()) Mv_ += e_.applyPointMasses(v);
+    }
+    void calcResidual(const Eigen::VectorXd& x, Eigen::VectorXd& R) override {
+        // R = f_ext + f_int(x) - (beta/h) K(x_n) u - M ((1/h^2 + alpha/h) u - v_n/h) - M_p (u/h^2 - v_n/h)
+        e_.model_.calcInternalForce(x, R);
+        const Eigen::VectorXd u = x - x_;
+        R += fext_ - e_.applyMass(massFactor_ * u) + Mv_ / h_;
+        if (!e_.pointMasses_.empty()) R -= e_.applyPointMasses(u / (h_ * h_));
+        if (dampingFactor_ != 0) R -= dampingFactor_ * applyStartStiffness(u);
+        e_.model_.zeroFixed(R);
+    }
+    bool hasPotential() const override { return e_.model_.hasPotential(); }
+    double calcPotential(const Eigen::VectorXd& x, double& magnitude) override {
+        // Phi = W - f_ext.x + 1/2 (1/h^2 + alpha/h) u.M u + 1/2 u.M_p u / h^2 - u.(M + M_p) v_n/h + beta/(2h) u.K(x_n) u
+        const double W = e_.model_.calcStrainEnergy(x);
+        const Eigen::VectorXd u = x - x_;
+        double inertia = 0.5 * massFactor_ * u.dot(e_.applyMass(u));
+        if (!e_.pointMasses_.empty()) inertia += 0.5 * u.dot(e_.applyPointMasses(u)) / (h_ * h_);
+        const double momentum = u.dot(Mv_) / h_;
+        double damping = 0;
+        if (dampingFactor_ != 0) damping = 0.5 * dampingFactor_ * u.dot(applyStartStiffness(u));
+        magnitude = std::abs(W) + fext_.cwiseAbs().dot(x.cwiseAbs()) + std::abs(inertia) + std::abs(momentum) + std::abs(damping);
+        return W - fext_.dot(x) + inertia - momentum + damping;
+    }
+    void factorTangent(const Eigen::VectorXd& x, int iteration) override {
+        // J = (1/h^2 + alpha/h) M + K(x) + (beta/h) K(x_n); at x_n that is A = ... + (1 + beta/h) K(x_n).
+        NewtonReport report;
+        report.iterations = iteration;
+        if (x == x_) {
+            e_.A_.setZero();
+            e_.A_.addScaled(1.0, *e_.startStiffness_);
+            e_.factorSystem(x, h_, 1.0 + dampingFactor_, report);
+            return;
+        }
+        try {
+            e_.model_.assembleStiffness(x, 1.0, e_.A_);
+        } catch (const InvertedElementError& error) {
+            throw NewtonError(std::string("implicit Euler: ") + error.what(), report);
+        }
+        if (dampingFactor_ != 0) e_.A_.addScaled(dampingFactor_, *e_.startStiffness_);
+        e_.factorSystem(x, h_, 1.0, report);
+    }
+    void solveTangent(const Eigen::VectorXd& R, Eigen::VectorXd& dx) override { dx = e_.solver_.solve(R); }
+
+private:
+    // K(x_n) u
+    Eigen::VectorXd applyStartStiffness(const Eigen::VectorXd& u) const {
+        Eigen::VectorXd Ku = e_.startStiffness_->getUpperView().selfadjointView<Eigen::Upper>() * u;
+        return Ku;
+    }
+    ImplicitEuler& e_;
+    const Eigen::VectorXd &x_, &v_, &fext_;
+    double h_, massFactor_, dampingFactor_;
+    Eigen::VectorXd Mv_;  // (M + M_p) v_n
+};
+
+void ImplicitEuler::stepNewton(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& fext, double h) {
+    // K(x_n), for the damping of the whole step and the first tangent.
+    if (!startStiffness_) startStiffness_ = std::make_unique<SparseAssembler>(A_);
+    try {
+        model_.assembleStiffness(x, 1.0, *startStiffness_);
+    } catch (const InvertedElementError& e) {
+        throw NewtonError(std::string("implicit Euler: ") + e.what(), {});
+    }
+    NewtonIterationSettings settings;
+    settings.maxIterations = settings_.newtonIterations;
+    settings.minIterations = 1;
+    settings.tolerance = settings_.residualTolerance * std::max(fext.norm(), 1.0);
+    System system(*this, x, v, fext, h);
+    Eigen::VectorXd xNew = x;
+    const NewtonIterationResult result = iterateNewton(system, xNew, settings);
+    NewtonReport report;
+    report.iterations = result.iterations;
+    report.residualHistory = result.residualHistory;
+    // Out of iterations: the last iterate is the step; a line search that fails after a first
+    // accepted step keeps that iterate too (it has the smallest merit so far).
+    const bool usable = result.outcome == NewtonOutcome::Converged || result.outcome == NewtonOutcome::IterationsExhausted ||
+                        (result.outcome == NewtonOutcome::LineSearchFailed && result.iterations > 1);
+    if (!usable)
+        throw NewtonError("implicit Euler: " + result.message + " (residual history, mN: " + formatResidualHistory(result.residualHistory) + ")",
+                          report);
     v = (xNew - x) / h;
     model_.zeroFixed(v);
     x = xNew;

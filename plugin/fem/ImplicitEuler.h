@@ -1,15 +1,25 @@
 #pragma once
 // Backward Euler for a soft body with Rayleigh damping (numerics layer, EulerImplicitSolver in
 // scenes). One step of size h from (x_n, v_n):
-//   M (v - v_n)/h = f_ext + f_int(x) - D v,   x = x_n + h v,   D = alpha M + beta K(x)
+//   M (v - v_n)/h = f_ext + f_int(x) - D v,   x = x_n + h v,   D = alpha M + beta K(x_n)
 // solved for x by Newton on
 //   R(x) = f_ext + f_int(x) - D (x - x_n)/h - M ((x - x_n)/h - v_n)/h = 0,
 //   A dx = R,  A = M/h^2 + D/h + K = (1/h^2 + alpha/h) M + (1 + beta/h) K.
-// newtonIterations = 1 is the classic linearized implicit Euler (SOFA's EulerImplicitSolver); more
-// iterations converge the step (stopping early when ||R|| <= residualTolerance * max(||f_ext||, 1 mN)).
-// Undamped (alpha = beta = 0), a converged step does not increase the total energy
-// 1/2 v.M v + W(x) - f_ext.x when W is convex along the step (always for the linear model; not
-// guaranteed for corotational or hyperelastic ones: docs/validation.md has the exact identity).
+// newtonIterations = 1 is the classic linearized implicit Euler (SOFA's EulerImplicitSolver): one
+// solve A(x_n) dx = R(x_n), x = x_n + dx. More iterations run the globalized Newton of
+// fem/Continuation.h on R (at least one iteration; converged when ||R|| <= residualTolerance *
+// max(||f_ext||, 1 mN)), with the damping stiffness frozen at the start of the step,
+//   D = alpha M + beta K(x_n),  R(x) = f_ext + f_int(x) - D (x - x_n)/h - M ((x - x_n)/h - v_n)/h,
+//   J(x) = -dR/dx = (1/h^2 + alpha/h) M + K(x) + (beta/h) K(x_n)   (= A at x = x_n),
+// and a line search on the incremental potential where the model has one (its gradient is -R):
+//   Phi(x) = Pi(x) + 1/2 (1/h^2 + alpha/h) u.M u - u.M v_n/h + beta/(2h) u.K(x_n) u,  u = x - x_n,
+// else on ||R||. When the iteration budget runs out the last iterate is the step (a fixed number
+// of iterations, as before); a line search that finds no step at the first iteration, an undefined
+// element or a non-finite residual is a NewtonError.
+// Where A (or J) is not positive definite, it is factored with the force fields' positive
+// tangent (addPositiveStiffness) in place of K(x): (1/h^2 + alpha/h) M + (1 + beta/h) K+(x);
+// getPositiveTangentFactorizations() counts those. Still not positive definite (a free node
+// without mass or stiffness): NewtonError.
 // Fixed DOFs keep x and have v = 0.
 #include "fem/CholmodSolver.h"
 #include "fem/SoftBodyModel.h"
@@ -41,8 +51,8 @@ class ImplicitEuler {
 public:
     // Throws std::invalid_argument if the model has no mass.
     ImplicitEuler(const SoftBodyModel& model, ImplicitEulerSettings settings);
-    // Advances x, v (3n each) by h (s). Throws NewtonError (x, v unchanged) if A is not positive
-    // definite or an element becomes undefined.
+    // Advances x, v (3n each) by h (s). Throws NewtonError (x, v unchanged) if A has no positive
+    // definite approximation or an element becomes undefined (see above).
     void step(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& externalForce, double h);
     // M v (kg.mm/s) with the body's mass (lumped or consistent), fixed DOFs zeroed.
     Eigen::VectorXd applyMass(const Eigen::VectorXd& v) const;
@@ -64,10 +74,18 @@ public:
     // The factor of the last A (by step or factorAt).
     CholmodSolver& updFactor() { return solver_; }
     SparseAssembler& updMatrix() { return A_; }
+    // Factorizations that fell back to the positive tangent approximation (the exact A was indefinite).
+    int getPositiveTangentFactorizations() const { return positiveTangentFactorizations_; }
 
 private:
-    // A_ = (1/h^2 + alpha/h) M + (1 + beta/h) K, K already assembled in A_.
-    void addMassAndDamping(double h);
+    class System;
+    // A_ = (1/h^2 + alpha/h) M + stiffnessFactor S (+ the point masses / h^2), S already in A_.
+    void addMassAndDamping(double h, double stiffnessFactor);
+    // Adds the mass and damping to A_ (as above) and factors it; where that is not positive
+    // definite, factors (1/h^2 + alpha/h) M + (1 + beta/h) K+(x) instead. Throws NewtonError.
+    void factorSystem(const Eigen::VectorXd& x, double h, double stiffnessFactor, const NewtonReport& report);
+    // The globalized Newton step (newtonIterations > 1).
+    void stepNewton(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& fext, double h);
     // sum over the point masses of M_p u (3n).
     Eigen::VectorXd applyPointMasses(const Eigen::VectorXd& u) const;
     // f_int(x): the one kept by factorAt when x is its configuration, computed otherwise.
@@ -80,6 +98,8 @@ private:
     CholmodSolver solver_;
     Eigen::VectorXd factoredAt_, forceAtFactor_;  // x of the last factorAt and f_int(x) there
     std::vector<PointMass> pointMasses_;
+    std::unique_ptr<SparseAssembler> startStiffness_;  // K(x_n) of the Newton step (its damping)
+    int positiveTangentFactorizations_ = 0;
 };
 
 }  // namespace soro::fem

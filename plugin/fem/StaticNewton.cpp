@@ -1,7 +1,9 @@
 #include "fem/StaticNewton.h"
 
+#include "fem/Continuation.h"
 #include "fem/TetForceField.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -20,13 +22,36 @@ std::string formatResidualHistory(const std::vector<double>& history) {
 
 StaticNewton::StaticNewton(const SoftBodyModel& model, NewtonSettings settings)
     : model_(model), settings_(settings), K_(model.makeAssembler()) {
-    if (settings_.maxIterations < 1 || settings_.loadSteps < 1)
-        throw std::invalid_argument("StaticNewton: maxIterations and loadSteps must be >= 1");
+    if (settings_.maxIterations < 1 || settings_.loadSteps < 1 || settings_.maxLoadPieces < 1)
+        throw std::invalid_argument("StaticNewton: maxIterations, loadSteps and maxLoadPieces must be >= 1");
+    if (!(settings_.minLoadPiece > 0 && settings_.minLoadPiece <= 1))
+        throw std::invalid_argument("StaticNewton: minLoadPiece must be in (0, 1]");
 }
 
-double StaticNewton::calcPotential(const Eigen::VectorXd& x, const Eigen::VectorXd& fext) const {
-    return model_.calcStrainEnergy(x) - fext.dot(x);
-}
+// r(x) = f + f_int(x) under the load f of one piece; the merit Pi = W - f.x.
+class StaticNewton::System : public NewtonSystem {
+public:
+    System(StaticNewton& newton, const Eigen::VectorXd& load, const NewtonReport& report)
+        : newton_(newton), load_(load), report_(report) {}
+    void calcResidual(const Eigen::VectorXd& x, Eigen::VectorXd& r) override {
+        newton_.model_.calcInternalForce(x, r);
+        r += load_;
+        newton_.model_.zeroFixed(r);
+    }
+    bool hasPotential() const override { return newton_.model_.hasPotential(); }
+    double calcPotential(const Eigen::VectorXd& x, double& magnitude) override {
+        const double W = newton_.model_.calcStrainEnergy(x);
+        magnitude = std::abs(W) + load_.cwiseAbs().dot(x.cwiseAbs());
+        return W - load_.dot(x);
+    }
+    void factorTangent(const Eigen::VectorXd& x, int iteration) override { newton_.factor(x, iteration, report_); }
+    void solveTangent(const Eigen::VectorXd& r, Eigen::VectorXd& dx) override { dx = newton_.solver_.solve(r); }
+
+private:
+    StaticNewton& newton_;
+    const Eigen::VectorXd& load_;
+    const NewtonReport& report_;
+};
 
 void StaticNewton::factor(const Eigen::VectorXd& x, int iteration, const NewtonReport& report) {
     try {
@@ -61,80 +86,63 @@ void StaticNewton::factorAt(const Eigen::VectorXd& x) { factor(x, 0, NewtonRepor
 
 NewtonReport StaticNewton::solve(Eigen::VectorXd& x, const Eigen::VectorXd& externalForce) {
     NewtonReport report;
+    Eigen::VectorXd fext = externalForce, fstart;
+    model_.zeroFixed(fext);
+    // The load that holds the start state: f_start = -f_int(x_start) on the free DOFs.
     try {
-        return solveFrom(x, externalForce, report);
+        model_.calcInternalForce(x, fstart);
     } catch (const InvertedElementError& e) {
-        throw NewtonError(std::string("Newton iteration ") + std::to_string(report.iterations) + ": " + e.what() +
-                              " (residual history, mN: " + formatResidualHistory(report.residualHistory) + ")",
-                          report);
+        throw NewtonError(std::string("Newton iteration 0: ") + e.what(), report);
     }
-}
+    fstart = -fstart;
+    model_.zeroFixed(fstart);
 
-NewtonReport StaticNewton::solveFrom(Eigen::VectorXd& x, const Eigen::VectorXd& externalForce, NewtonReport& report) {
-    Eigen::VectorXd current = x;
-    const int steps = settings_.loadSteps;
-    for (int step = 1; step <= steps; ++step) {
-        Eigen::VectorXd fext = externalForce * (static_cast<double>(step) / steps);
-        model_.zeroFixed(fext);
-        // Residual scale: the load, or the internal forces of the start state, at least 1 mN.
-        model_.calcInternalForce(current, r_);
-        model_.zeroFixed(r_);
-        const double scale = std::max({fext.norm(), r_.norm(), 1.0});
-        bool converged = false;
-        for (int iteration = 0; iteration <= settings_.maxIterations; ++iteration) {
-            // r = f_ext + f_int(x) on the free DOFs.
-            model_.calcInternalForce(current, r_);
-            r_ += fext;
-            model_.zeroFixed(r_);
-            const double residual = r_.norm();
-            report.residualHistory.push_back(residual);
-            if (!std::isfinite(residual)) break;
-            if (residual <= settings_.residualTolerance * scale) {
-                converged = true;
-                break;
-            }
-            // Round-off floor: near the tolerance, a Newton iteration that no longer halves the
-            // residual has reached the precision of the force evaluation.
-            const size_t h = report.residualHistory.size();
-            if (h >= 2 && residual <= 1e3 * settings_.residualTolerance * scale && residual > 0.5 * report.residualHistory[h - 2]) {
-                converged = true;
-                break;
-            }
-            if (iteration == settings_.maxIterations) break;
-            ++report.iterations;
-            // Newton direction K dx = r. A full step below the correction tolerance is converged:
-            // the residual is then at round-off level.
-            factor(current, report.iterations, report);
-            dx_ = solver_.solve(r_);
-            if (dx_.lpNorm<Eigen::Infinity>() <= settings_.correctionTolerance) {
-                current += dx_;
-                model_.calcInternalForce(current, r_);
-                r_ += fext;
-                model_.zeroFixed(r_);
-                report.residualHistory.push_back(r_.norm());
-                converged = std::isfinite(r_.norm());
-                break;
-            }
-            // Backtracking on the total potential.
-            double alpha = 1.0;
-            if (settings_.lineSearch) {
-                const double pi0 = calcPotential(current, fext);
-                const double slope = r_.dot(dx_);
-                for (int halving = 0; halving < 10; ++halving) {
-                    trial_ = current + alpha * dx_;
-                    double pi = calcPotential(trial_, fext);
-                    if (std::isfinite(pi) && pi <= pi0 - 1e-4 * alpha * slope) break;
-                    alpha *= 0.5;
-                }
-            }
-            current += alpha * dx_;
-        }
-        if (!converged) {
-            std::string where = steps > 1 ? " in load step " + std::to_string(step) + "/" + std::to_string(steps) : "";
-            throw NewtonError("Newton did not converge" + where + " after " + std::to_string(report.iterations) +
-                                  " iterations (residual history, mN: " + formatResidualHistory(report.residualHistory) + ")",
+    // Already in equilibrium under f_ext: converged at iteration 0.
+    const double startResidual = (fext - fstart).norm();
+    report.residualHistory.push_back(startResidual);
+    if (startResidual <= settings_.residualTolerance * std::max({fext.norm(), fstart.norm(), 1.0})) {
+        report.loadFraction = 1;
+        return report;
+    }
+    report.residualHistory.clear();
+
+    // Load pieces f(t) = f_start + t (f_ext - f_start), each solved from the last converged state.
+    AdaptiveContinuation continuation({settings_.loadSteps, settings_.maxLoadPieces, settings_.minLoadPiece});
+    Eigen::VectorXd current = x, trial, load;
+    NewtonIterationResult last;
+    double lastTarget = 0, startLoadNorm = fstart.norm();
+    while (!continuation.isDone()) {
+        if (continuation.isExhausted()) {
+            char target[40];
+            std::snprintf(target, sizeof target, "%.6g", lastTarget);
+            throw NewtonError("Newton did not converge: " + continuation.describe() + "; the last piece, to t = " + target + ": " +
+                                  last.message + " (residual history, mN: " + formatResidualHistory(last.residualHistory) + ")",
                               report);
         }
+        lastTarget = continuation.getNextFraction();
+        if (lastTarget >= 1.0) load = fext;
+        else load = fstart + lastTarget * (fext - fstart);
+        // Residual scale: the load of the piece, or the one of its start state, at least 1 mN.
+        NewtonIterationSettings iteration;
+        iteration.maxIterations = settings_.maxIterations;
+        iteration.tolerance = settings_.residualTolerance * std::max({load.norm(), startLoadNorm, 1.0});
+        iteration.correctionTolerance = settings_.correctionTolerance;
+        iteration.lineSearch = settings_.lineSearch;
+        trial = current;
+        System system(*this, load, report);
+        last = iterateNewton(system, trial, iteration);
+        report.iterations += last.iterations;
+        report.residualHistory.insert(report.residualHistory.end(), last.residualHistory.begin(), last.residualHistory.end());
+        if (last.converged()) {
+            current.swap(trial);
+            startLoadNorm = load.norm();
+            continuation.accept();
+        } else {
+            continuation.reject();
+        }
+        report.pieces = continuation.getPiecesTaken();
+        report.rejectedPieces = continuation.getPiecesRejected();
+        report.loadFraction = continuation.getFraction();
     }
     x = current;
     return report;

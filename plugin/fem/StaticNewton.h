@@ -1,18 +1,33 @@
 #pragma once
 // Static equilibrium of a soft body by Newton's method (numerics layer, StaticSolver in scenes).
 //
-// Solves r(x) = f_ext + f_int(x) = 0 on the free DOFs (SoftBodyModel.h):
-//   K(x_i) dx = r(x_i),  x_{i+1} = x_i + alpha dx
-// with a backtracking line search on the total potential Pi = W - f_ext.x (Armijo, halving alpha
-// until Pi(x + alpha dx) <= Pi(x) - 1e-4 alpha r.dx, at most 10 times; an element made undefined
-// by a trial step gives Pi = +inf and is backed off). Converged when ||r||_2 <= residualTolerance *
-// max(||f_ext||_2, ||f_int(x_0)||_2, 1 mN) or when a full Newton step is below correctionTolerance
-// (||dx||_inf, mm: the residual is then at round-off level), or when the residual is within 1e3
-// times the tolerance and an iteration no longer halves it (the round-off floor of large meshes). With loadSteps = S the load is applied as f_ext * s/S, s = 1..S.
+// Solves r(x) = f_ext + f_int(x) = 0 on the free DOFs (SoftBodyModel.h) by a globalized Newton
+// method (fem/Continuation.h):
+//   K(x_i) dx = r(x_i),  x_{i+1} = x_i + a dx,
+// with a backtracking line search on the total potential Pi = W - f_ext.x where the model has one
+// (SoftBodyModel::hasPotential), else on ||r|| (SOFA's corotational "large" force is not the
+// gradient of an energy). A trial where an element is undefined (an inverted NeoHookean element:
+// W = +inf) is backed off. Converged when ||r||_2 <= residualTolerance * max(||f||_2, ||f_0||_2, 1 mN)
+// (f the load of the piece, f_0 the one of the piece's start state), or when a full Newton step is
+// below correctionTolerance (||dx||_inf, mm: the residual is then at round-off level), or when the
+// residual is within 1e3 times the tolerance and an iteration no longer halves it (the round-off
+// floor of large meshes).
+//
+// Load continuation. The load goes from f_start = -f_int(x_start) (free DOFs), the load that holds
+// the start state in equilibrium (zero at rest), to f_ext along f(t) = f_start + t (f_ext - f_start):
+// a start state already in equilibrium under f_ext converges at iteration 0, and a sample that
+// repeats the loads of the last one does not re-ramp from zero. The pieces of t are adaptive
+// (AdaptiveContinuation): the first is 1/loadSteps; a piece whose Newton fails (not converged in
+// maxIterations, no line-search step, a non-finite residual, an undefined element, a tangent with
+// no positive definite approximation) is retried from the last converged state at half the size,
+// the piece after a success is twice as large; NewtonError when maxLoadPieces pieces were tried or
+// a piece would be smaller than minLoadPiece (the message says how far t got, the pieces and the
+// last piece's residual history).
 //
 // Where the exact tangent is not positive definite, the iteration uses the force fields' positive
 // approximation (addPositiveStiffness: SOFA's R K0 R^T for corotational elements) and converges
-// more slowly; getPositiveTangentFactorizations() counts those.
+// more slowly; getPositiveTangentFactorizations() counts those. A tangent that is still not
+// positive definite at a converged state (the start of a piece) is a NewtonError at once.
 //
 // The solver object is a workspace: it keeps the sparse pattern, the CHOLMOD analysis and the
 // last factor of K, which the constraint solver reuses for compliance solves (Eq. 4-5).
@@ -28,12 +43,17 @@ struct NewtonSettings {
     double residualTolerance = 1e-10;  // relative (see above)
     double correctionTolerance = 1e-9; // mm
     bool lineSearch = true;
-    int loadSteps = 1;
+    int loadSteps = 1;           // the first load piece is 1/loadSteps of the way
+    int maxLoadPieces = 256;     // budget of load pieces tried per solve, converged or not
+    double minLoadPiece = 1e-6;  // the smallest load piece (fraction of the way)
 };
 
 struct NewtonReport {
-    int iterations = 0;                  // over all load steps
-    std::vector<double> residualHistory; // ||r||_2 before each iteration, then at the end (mN)
+    int iterations = 0;                  // over all load pieces, converged or not
+    std::vector<double> residualHistory; // ||r||_2 before each iteration, then at the end (mN), all pieces
+    int pieces = 0;                      // load pieces that converged (0: the start was in equilibrium)
+    int rejectedPieces = 0;              // load pieces retried at half the size
+    double loadFraction = 0;             // t reached (1 when solved)
 };
 
 // Newton did not converge (or the tangent is not positive definite): x is left unchanged.
@@ -62,15 +82,13 @@ public:
     const SoftBodyModel& getModel() const { return model_; }
 
 private:
-    NewtonReport solveFrom(Eigen::VectorXd& x, const Eigen::VectorXd& externalForce, NewtonReport& report);
+    class System;
     void factor(const Eigen::VectorXd& x, int iteration, const NewtonReport& report);
-    double calcPotential(const Eigen::VectorXd& x, const Eigen::VectorXd& fext) const;
 
     const SoftBodyModel& model_;
     NewtonSettings settings_;
     SparseAssembler K_;
     CholmodSolver solver_;
-    Eigen::VectorXd r_, dx_, trial_;
     int positiveTangentFactorizations_ = 0;
 };
 

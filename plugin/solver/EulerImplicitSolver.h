@@ -1,7 +1,9 @@
 #pragma once
 // Dynamic soft body: backward Euler with Rayleigh damping D = rayleighMass M + rayleighStiffness K
-// (fem/ImplicitEuler.h), `substeps` steps of dt/substeps per sample, each with newtonIterations
-// Newton iterations (1: the linearized implicit Euler of SOFA's EulerImplicitSolver).
+// (fem/ImplicitEuler.h), `substeps` steps of dt/substeps per sample, each with up to newtonIterations
+// Newton iterations (1: the linearized implicit Euler of SOFA's EulerImplicitSolver; more: Newton
+// with a line search, stopping when converged). A system matrix that is not positive definite is
+// replaced by the one of the force fields' positive tangent.
 #include "solver/SoftBodySolver.h"
 
 namespace soro {
@@ -10,7 +12,7 @@ class EulerImplicitSolver : public SoftBodySolver {
 public:
     Attr<double> rayleighMass{this, "rayleighMass", 0.0, "1/s", "Rayleigh damping coefficient on the mass", Check().nonNegative()};
     Attr<double> rayleighStiffness{this, "rayleighStiffness", 0.0, "s", "Rayleigh damping coefficient on the stiffness", Check().nonNegative()};
-    Attr<int> newtonIterations{this, "newtonIterations", 1, "", "Newton iterations per time step (1: linearized)", Check().atLeast(1)};
+    Attr<int> newtonIterations{this, "newtonIterations", 1, "", "Newton iterations per time step (1: the linearized step of SOFA's EulerImplicitSolver; more: Newton with a line search, stopping when converged)", Check().atLeast(1)};
     Attr<int> substeps{this, "substeps", 1, "", "Time steps per sample (h = dt / substeps)", Check().atLeast(1)};
 
     void init(Scene& scene) override;

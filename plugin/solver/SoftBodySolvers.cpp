@@ -52,6 +52,8 @@ private:
         settings.correctionTolerance = s.absolute_correction_tolerance_threshold.get();
         settings.lineSearch = s.lineSearch.get();
         settings.loadSteps = s.loadSteps.get();
+        settings.maxLoadPieces = s.maxLoadPieces.get();
+        settings.minLoadPiece = s.minLoadPiece.get();
         return settings;
     }
     const StaticSolver& solver_;
