@@ -636,6 +636,12 @@ Mat9 CorotationalTetrahedronFEM::calcTangent(int e, const Mat3& F) const {
             for (int L = 0; L < 3; ++L) A.block<3, 3>(3 * J, 3 * L) = R * C.block<3, 3>(3 * J, 3 * L) * R.transpose();
         return A;
     }
+    return calcEnergyTangent(e, F);
+}
+
+Mat9 CorotationalTetrahedronFEM::calcEnergyTangent(int e, const Mat3& F) const {
+    const Lame& m = lame_[e];
+    Mat9 A;
     if (useEdgeFrame(e, F)) {
         // Large: forward-mode AD of P over the 9 entries of F, A(iJ, kL) = dP_iJ / dF_kL
         using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, 9, 1>>;
@@ -674,14 +680,32 @@ Mat9 CorotationalTetrahedronFEM::calcTangent(int e, const Mat3& F) const {
 }
 
 void CorotationalTetrahedronFEM::calcElementStiffnessMatrix(int e, const Mat3& F, Mat12& Ke) const {
-    if (formulation_ == Formulation::Sofa) {
-        calcRotatedLinearStiffness(e, calcElementRotation(e, F), Ke);  // R K0 R^T
+    if (formulation_ == Formulation::Sofa) calcRotatedLinearStiffness(e, calcElementRotation(e, F), Ke);  // R K0 R^T
+    else calcEnergyElementStiffness(e, F, Ke);
+}
+
+void CorotationalTetrahedronFEM::addNewtonStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, ElementMatrixSink& K) const {
+    if (formulation_ == Formulation::Energy) {
+        addStiffness(x, K);
         return;
     }
+    const TetElements& el = getElements();
+    el.checkSize(x.size(), "addNewtonStiffness: x");
+    Mat12 Ke;
+    for (int e = 0; e < el.getNumElements(); ++e) {
+        calcEnergyElementStiffness(e, el.calcDeformationGradient(x, e), Ke);
+        K.addElementMatrix(el.getTet(e), Ke);
+    }
+}
+
+void CorotationalTetrahedronFEM::calcEnergyElementStiffness(int e, const Mat3& F, Mat12& Ke) const {
     const TetRest& r = getElements().getRest(e);
     const Lame& m = lame_[e];
     if (useEdgeFrame(e, F)) {
-        if (!largeStiffness(r, restFrame_[e], m, F, Ke)) getElements().calcElementStiffness(e, calcTangent(e, F), Ke);
+        if (!largeStiffness(r, restFrame_[e], m, F, Ke)) {
+            // The AD tangent of the Energy formulation's P (calcTangent gives Sofa's for Sofa).
+            getElements().calcElementStiffness(e, calcEnergyTangent(e, F), Ke);
+        }
         return;
     }
     bool bySvd;

@@ -90,6 +90,13 @@ public:
     // without the derivative of R), used where the exact one is indefinite. For Sofa, the same as
     // addStiffness.
     void addPositiveStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, ElementMatrixSink& K) const override;
+    // Sofa: the Hessian of the corotated energy (the Energy formulation's exact tangent), which has
+    // the geometric stiffness of the rotated stress that R K0 R^T leaves out: for Polar it is the
+    // exact derivative of the same force, for Large the derivative of the force it approximates;
+    // quasi-static Newton then converges in a few iterations at large rotations where R K0 R^T
+    // converges linearly (the SoftRobots Trunk drooping under gravity: not at all in 25). Energy:
+    // addStiffness.
+    void addNewtonStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, ElementMatrixSink& K) const override;
     // Large: the forces in the element frames, fused over each element (see the .cpp); the same
     // P as calcFirstPiola to round-off (Sofa: without the rotation-derivative term). Polar: the
     // default (the same force in both formulations).
@@ -110,6 +117,9 @@ protected:
 
 private:
     bool useEdgeFrame(int e, const Mat3& F) const;  // Large and not degenerate
+    // The Energy formulation's K_e (the exact Hessian of the corotated energy), whatever the formulation.
+    void calcEnergyElementStiffness(int e, const Mat3& F, Mat12& Ke) const;
+    Mat9 calcEnergyTangent(int e, const Mat3& F) const;  // and its dP/dF
     Mat3 calcElementRotation(int e, const Mat3& F) const;
     // Sofa: P = R sigma(sym(R^T F - I)) and K_e = R K0_e R^T for the rotation R of F.
     Mat3 calcSofaFirstPiola(int e, const Mat3& R, const Mat3& F) const;

@@ -49,6 +49,14 @@ public:
         addForce(x, f);
         addStiffness(x, K);
     }
+    // The tangent for the Newton iterations of quasi-static solves (StaticNewton), when it differs
+    // from addStiffness: a model whose addStiffness leaves terms of the force's derivative out
+    // (SOFA's corotational R K0 R^T has no derivative of R, the implicit step needs it that way)
+    // gives a closer one here, so that Newton converges fast at large rotations. It may be
+    // indefinite (Newton then uses addPositiveStiffness). Default: addStiffness.
+    virtual void addNewtonStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, ElementMatrixSink& K) const {
+        addStiffness(x, K);
+    }
     // A positive semi-definite approximation of K, for Newton iterations where the exact tangent
     // is indefinite (corotational elements under strong compression). Default: the exact K.
     virtual void addPositiveStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, ElementMatrixSink& K) const {

@@ -34,6 +34,12 @@ void SoftBodyModel::assembleStiffness(const Eigen::VectorXd& x, double kScale, S
     if (kScale != 1.0) A.scale(kScale);
 }
 
+void SoftBodyModel::assembleNewtonStiffness(const Eigen::VectorXd& x, SparseAssembler& A) const {
+    A.setZero();
+    for (const ForceField* ff : forceFields) ff->addNewtonStiffness(x, A);
+    if (restSpringStiffness.size()) A.addDiagonal(restSpringStiffness);
+}
+
 void SoftBodyModel::assembleStiffnessAndForce(const Eigen::VectorXd& x, SparseAssembler& A, Eigen::VectorXd& f) const {
     A.setZero();
     f.setZero(size());

@@ -37,6 +37,9 @@ struct SoftBodyModel {
     // A = kScale * K(x) (+ the rest springs), into an assembler built by makeAssembler() (values set, not added).
     // positive: the force fields' positive semi-definite approximations instead of the exact K.
     void assembleStiffness(const Eigen::VectorXd& x, double kScale, SparseAssembler& A, bool positive = false) const;
+    // The tangent for quasi-static Newton iterations (ForceField::addNewtonStiffness, + the rest
+    // springs), into an assembler built by makeAssembler() (values set, not added).
+    void assembleNewtonStiffness(const Eigen::VectorXd& x, SparseAssembler& A) const;
     // Both of the above at the same x (kScale 1, exact K) in one pass over each force field's elements.
     void assembleStiffnessAndForce(const Eigen::VectorXd& x, SparseAssembler& A, Eigen::VectorXd& f) const;
     // The assembler of this body's pattern and fixed DOFs.

@@ -55,7 +55,7 @@ private:
 
 void StaticNewton::factor(const Eigen::VectorXd& x, int iteration, const NewtonReport& report) {
     try {
-        model_.assembleStiffness(x, 1.0, K_);
+        model_.assembleNewtonStiffness(x, K_);
         try {
             solver_.factorize(K_);
         } catch (const NotPositiveDefiniteError&) {
