@@ -88,6 +88,17 @@ NewtonReport StaticNewton::solve(Eigen::VectorXd& x, const Eigen::VectorXd& exte
     NewtonReport report;
     Eigen::VectorXd fext = externalForce, fstart;
     model_.zeroFixed(fext);
+    // The equilibrium this solver converged to last, under the same load: converged at once.
+    if (x.size() == lastSolution_.size() && x == lastSolution_ && fext == lastLoad_) {
+        report.residualHistory.push_back(lastResidual_);
+        report.loadFraction = 1;
+        return report;
+    }
+    const auto remember = [&](const Eigen::VectorXd& solution) {
+        lastSolution_ = solution;
+        lastLoad_ = fext;
+        lastResidual_ = report.residualHistory.back();
+    };
     // The load that holds the start state: f_start = -f_int(x_start) on the free DOFs.
     try {
         model_.calcInternalForce(x, fstart);
@@ -102,6 +113,7 @@ NewtonReport StaticNewton::solve(Eigen::VectorXd& x, const Eigen::VectorXd& exte
     report.residualHistory.push_back(startResidual);
     if (startResidual <= settings_.residualTolerance * std::max({fext.norm(), fstart.norm(), 1.0})) {
         report.loadFraction = 1;
+        remember(x);
         return report;
     }
     report.residualHistory.clear();
@@ -145,6 +157,7 @@ NewtonReport StaticNewton::solve(Eigen::VectorXd& x, const Eigen::VectorXd& exte
         report.loadFraction = continuation.getFraction();
     }
     x = current;
+    remember(x);
     return report;
 }
 

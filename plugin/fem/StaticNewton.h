@@ -30,7 +30,10 @@
 // positive definite at a converged state (the start of a piece) is a NewtonError at once.
 //
 // The solver object is a workspace: it keeps the sparse pattern, the CHOLMOD analysis and the
-// last factor of K, which the constraint solver reuses for compliance solves (Eq. 4-5).
+// last factor of K, which the constraint solver reuses for compliance solves (Eq. 4-5), and the
+// last equilibrium it converged to with its load: solving that again (same x, same f_ext, bit for
+// bit) is converged at iteration 0 even where the criterion that accepted it was the correction
+// or the round-off floor, not ||r|| <= tolerance.
 #include "fem/CholmodSolver.h"
 #include "fem/SoftBodyModel.h"
 
@@ -90,6 +93,8 @@ private:
     SparseAssembler K_;
     CholmodSolver solver_;
     int positiveTangentFactorizations_ = 0;
+    Eigen::VectorXd lastSolution_, lastLoad_;  // the last equilibrium converged to, and its f_ext (free DOFs)
+    double lastResidual_ = 0;                  // ||r|| there (mN)
 };
 
 // "||r|| = 1.2e-3 mN" style list of a residual history, for messages.
