@@ -303,12 +303,16 @@ void expectStoppedCleanly(int signal, const std::string& name, const std::string
 // ---- one test per failure class ----
 
 TEST(Robustness, NewtonNotConverging) {
-    // Two Newton iterations cannot reach the equilibrium of a corotational beam under its tip load:
-    // the first sample fails, the initial state is the last good one.
+    // Two Newton iterations per load piece and a budget of three pieces cannot reach the
+    // equilibrium of a corotational beam under its tip load: the first sample fails, the initial
+    // state is the last good one.
     const fs::path dir = freshDirectory("robustness-newton");
-    const CommandResult r =
-        runScene(dir, outputBeam(dir, "large", R"(totalForce="0 0 -100")", R"(<StaticSolver name="solver" newton_iterations="2"/>)", kBeamOutputs), 5);
-    const Failure f = expectFailure(r, 1, "StaticSolver 'solver'", "Newton did not converge after 2 iterations (residual history, mN: ");
+    const CommandResult r = runScene(
+        dir, outputBeam(dir, "large", R"(totalForce="0 0 -100")", R"(<StaticSolver name="solver" newton_iterations="2" maxLoadPieces="3"/>)", kBeamOutputs),
+        5);
+    const Failure f = expectFailure(r, 1, "StaticSolver 'solver'", "Newton did not converge: the load reached ");
+    EXPECT_NE(f.cause.find(" after 3 pieces ("), std::string::npos) << f.cause;
+    EXPECT_NE(f.cause.find("not converged in 2 iterations (residual history, mN: "), std::string::npos) << f.cause;
     expectBeamOutputs(dir / "out", f);
 }
 
@@ -375,15 +379,26 @@ TEST(Robustness, SingularSystemMatrix) {
     EXPECT_EQ(readFile(csv), "node,x,y,z,ux,uy,uz\n0,0,0,0,0,0,0\n1,10,0,0,0,0,0\n2,0,10,0,0,0,0\n3,0,0,10,0,0,0\n4,20,20,20,0,0,0\n");
 }
 
-TEST(Robustness, IndefiniteSystemMatrix) {
-    // The corotational beam under a tip load it cannot carry: at its second sample the exact
-    // tangent of the large rotations makes the implicit Euler matrix indefinite.
-    const fs::path dir = freshDirectory("robustness-indefinite");
-    const CommandResult r = runScene(dir, outputBeam(dir, "large", R"(totalForce="0 0 -1e4")", R"(<EulerImplicitSolver name="solver"/>)", kBeamOutputs), 10);
-    const Failure f = expectFailure(r, 2, "EulerImplicitSolver 'solver'",
-                                    "the implicit Euler system matrix is not positive definite (CholmodSolver: matrix not positive definite: pivot of "
-                                    "column ");
-    expectBeamOutputs(dir / "out", f);
+TEST(Robustness, SingularImplicitSystemMatrix) {
+    // A node in no tetrahedron and without mass (MeshMatrixMass), loaded and not fixed: a zero
+    // pivot in the implicit Euler matrix, with the exact tangent and with the positive one.
+    const fs::path dir = freshDirectory("robustness-singular-implicit");
+    const CommandResult r = runScene(dir, R"(<Node name="root" gravity="0 0 0" dt="0.01">
+    <Node name="Body">
+        <MeshTopology name="topology" position="0 0 0  10 0 0  0 10 0  0 0 10  20 20 20" tetrahedra="0 1 2 3"/>
+        <MechanicalObject name="dofs" src="@topology"/>
+        <TetrahedronFEMForceField youngModulus="150" poissonRatio="0.45"/>
+        <MeshMatrixMass massDensity="1e-6" lumping="true"/>
+        <FixedConstraint indices="0 1 2"/>
+        <ConstantForceField indices="3 4" totalForce="0 0 -1"/>
+        <EulerImplicitSolver name="solver"/>
+        <WriteState name="state" filename="state.csv" at="end"/>
+    </Node>
+</Node>
+)", 5);
+    expectFailure(r, 1, "EulerImplicitSolver 'solver'",
+                  "the implicit Euler system matrix is not positive definite (CholmodSolver: matrix not positive definite: pivot of column 12 "
+                  "(node 4, component x) is not positive");
 }
 
 TEST(Robustness, RankDeficientActuatorCompliance) {
