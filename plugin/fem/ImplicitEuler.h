@@ -13,7 +13,7 @@
 //   J(x) = -dR/dx = (1/h^2 + alpha/h) M + K(x) + (beta/h) K(x_n)   (= A at x = x_n),
 // and a line search on the incremental potential where the model has one (its gradient is -R):
 //   Phi(x) = Pi(x) + 1/2 (1/h^2 + alpha/h) u.M u - u.M v_n/h + beta/(2h) u.K(x_n) u,  u = x - x_n,
-// else on ||R||. When the iteration budget runs out the last iterate is the step (a fixed number
+// else the natural monotonicity test (fem/Continuation.h). When the iteration budget runs out the last iterate is the step (a fixed number
 // of iterations, as before); a line search that finds no step at the first iteration, an undefined
 // element or a non-finite residual is a NewtonError.
 // Where A (or J) is not positive definite, it is factored with the force fields' positive

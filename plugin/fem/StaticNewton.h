@@ -5,8 +5,8 @@
 // method (fem/Continuation.h):
 //   K(x_i) dx = r(x_i),  x_{i+1} = x_i + a dx,
 // with a backtracking line search on the total potential Pi = W - f_ext.x where the model has one
-// (SoftBodyModel::hasPotential), else on ||r|| (SOFA's corotational "large" force is not the
-// gradient of an energy). A trial where an element is undefined (an inverted NeoHookean element:
+// (SoftBodyModel::hasPotential), else Deuflhard's natural monotonicity test on the simplified Newton
+// correction (SOFA's corotational "large" force is not the gradient of an energy). A trial where an element is undefined (an inverted NeoHookean element:
 // W = +inf) is backed off. Converged when ||r||_2 <= residualTolerance * max(||f||_2, ||f_0||_2, 1 mN)
 // (f the load of the piece, f_0 the one of the piece's start state), or when a full Newton step is
 // below correctionTolerance (||dx||_inf, mm: the residual is then at round-off level), or when the

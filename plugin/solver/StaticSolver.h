@@ -1,7 +1,7 @@
 #pragma once
 // Quasi-static soft body (Eq. 1-3 of the seed paper): at every sample, Newton's method on
 // f_ext + f_int(x) = 0 from the previous equilibrium, with a backtracking line search (on the total
-// potential, or on the residual norm for force fields without one), tolerances on the residual and
+// potential, or a natural monotonicity test for force fields without one), tolerances on the residual and
 // on the correction, and an adaptive load continuation from the load that holds the previous
 // equilibrium to the sample's load (fem/StaticNewton.h, docs/solvers.md). Not converging within
 // the budget of load pieces is a runtime error naming the sample, how far the load got, the pieces
@@ -19,7 +19,7 @@ public:
     Attr<double> absolute_correction_tolerance_threshold{this, "absolute_correction_tolerance_threshold", 1e-9, "mm",
                                                          "Converged when a full Newton step moves no node more than this", Check().nonNegative()};
     Attr<bool> lineSearch{this, "lineSearch", true, "",
-                          "Backtracking line search on the total potential energy (on the residual norm when a force field has no potential)"};
+                          "Backtracking line search on the total potential energy (without a potential: on the simplified Newton correction, Deuflhard's natural monotonicity test)"};
     Attr<int> loadSteps{this, "loadSteps", 1, "",
                         "The first load piece of a sample is 1/loadSteps of the way from the load that holds the previous equilibrium "
                         "to the sample's load; a piece that fails is retried at half the size, the piece after a success is twice as large",

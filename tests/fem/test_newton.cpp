@@ -282,8 +282,8 @@ TEST(StaticNewton, ContinuationReachesALoadASingleSolveCannot) {
 // A force field without a potential: the NeoHookean force plus a circulatory force
 // f_c = c (S (x - X)) at every node, S the rotation by 90 degrees about x (curl != 0: no energy),
 // left out of the tangent (as SOFA's "large" force is not the derivative of its tangent). The line
-// search runs on ||r||; the energy is never evaluated; a trial that inverts an element (the force
-// throws) is backed off.
+// search is the natural monotonicity test and the energy is never evaluated; a single solve
+// converges where full Newton steps do not.
 class CirculatoryField : public ForceField {
 public:
     CirculatoryField(const ForceField& base, Eigen::VectorXd rest, double c) : base_(base), rest_(std::move(rest)), c_(c) {}
@@ -421,11 +421,19 @@ Eigen::VectorXd stepResidual(const Beam& beam, const ImplicitEulerSettings& s, c
     return R;
 }
 
-// newtonIterations > 1 converges the step: ||R|| below the tolerance, with or without a potential.
+// newtonIterations > 1 converges the step: ||R|| below the tolerance, with a potential (line search
+// on the incremental potential) or without (the natural monotonicity test).
 TEST(ImplicitEuler, NewtonIterationsConvergeTheStep) {
-    for (auto make : {neoHookean, large}) {
-        Beam beam(make);
-        SCOPED_TRACE(beam.model.hasPotential() ? "NeoHookean (line search on the incremental potential)" : "large (on ||R||)");
+    struct Case {
+        const char* label;
+        std::unique_ptr<ForceField> (*make)(const Eigen::VectorXd&, const std::vector<Tet>&);
+        double circulation;  // mN/mm: CirculatoryField on top, no potential
+    } cases[] = {{"NeoHookean", neoHookean, 0}, {"large", large, 0}, {"NeoHookean + circulatory force", neoHookean, 1e-3}};
+    for (const Case& c : cases) {
+        Beam beam(c.make);
+        CirculatoryField circulatory(*beam.field, beam.rest, c.circulation);
+        if (c.circulation != 0) beam.model.forceFields = {&circulatory};
+        SCOPED_TRACE(std::string(c.label) + (beam.model.hasPotential() ? " (potential)" : " (no potential)"));
         ImplicitEulerSettings settings;
         settings.rayleighMass = 0.5;
         settings.rayleighStiffness = 0.02;

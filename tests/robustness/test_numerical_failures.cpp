@@ -354,21 +354,28 @@ TEST(Robustness, ElementInvertedDuringTheRun) {
     expectBeamOutputs(dir / "out", f);
 }
 
-TEST(Robustness, SingularSystemMatrix) {
-    // A node in no tetrahedron, loaded and not fixed: a zero pivot in the static tangent.
-    const fs::path dir = freshDirectory("robustness-singular");
-    const CommandResult r = runScene(dir, R"(<Node name="root" gravity="0 0 0" dt="0.01">
+// One tetrahedron (nodes 0-3, 0-2 fixed) and node 4 in no tetrahedron, both loaded, with `mass`
+// and `solver`; WriteState at the end.
+std::string orphanNodeScene(const std::string& mass, const std::string& solver) {
+    return R"(<Node name="root" gravity="0 0 0" dt="0.01">
     <Node name="Body">
         <MeshTopology name="topology" position="0 0 0  10 0 0  0 10 0  0 0 10  20 20 20" tetrahedra="0 1 2 3"/>
         <MechanicalObject name="dofs" src="@topology"/>
         <TetrahedronFEMForceField youngModulus="150" poissonRatio="0.45"/>
+        )" + mass + R"(
         <FixedConstraint indices="0 1 2"/>
         <ConstantForceField indices="3 4" totalForce="0 0 -1"/>
-        <StaticSolver name="solver"/>
+        )" + solver + R"(
         <WriteState name="state" filename="state.csv" at="end"/>
     </Node>
 </Node>
-)", 5);
+)";
+}
+
+TEST(Robustness, SingularSystemMatrix) {
+    // A node in no tetrahedron, loaded and not fixed: a zero pivot in the static tangent.
+    const fs::path dir = freshDirectory("robustness-singular");
+    const CommandResult r = runScene(dir, orphanNodeScene("", "<StaticSolver name=\"solver\"/>"), 5);
     const Failure f = expectFailure(r, 1, "StaticSolver 'solver'",
                                     "the tangent stiffness is not positive definite at Newton iteration 1 (CholmodSolver: matrix not positive "
                                     "definite: pivot of column 12 (node 4, component x) is not positive");
@@ -383,19 +390,8 @@ TEST(Robustness, SingularImplicitSystemMatrix) {
     // A node in no tetrahedron and without mass (MeshMatrixMass), loaded and not fixed: a zero
     // pivot in the implicit Euler matrix, with the exact tangent and with the positive one.
     const fs::path dir = freshDirectory("robustness-singular-implicit");
-    const CommandResult r = runScene(dir, R"(<Node name="root" gravity="0 0 0" dt="0.01">
-    <Node name="Body">
-        <MeshTopology name="topology" position="0 0 0  10 0 0  0 10 0  0 0 10  20 20 20" tetrahedra="0 1 2 3"/>
-        <MechanicalObject name="dofs" src="@topology"/>
-        <TetrahedronFEMForceField youngModulus="150" poissonRatio="0.45"/>
-        <MeshMatrixMass massDensity="1e-6" lumping="true"/>
-        <FixedConstraint indices="0 1 2"/>
-        <ConstantForceField indices="3 4" totalForce="0 0 -1"/>
-        <EulerImplicitSolver name="solver"/>
-        <WriteState name="state" filename="state.csv" at="end"/>
-    </Node>
-</Node>
-)", 5);
+    const CommandResult r =
+        runScene(dir, orphanNodeScene(R"(<MeshMatrixMass massDensity="1e-6" lumping="true"/>)", R"(<EulerImplicitSolver name="solver"/>)"), 5);
     expectFailure(r, 1, "EulerImplicitSolver 'solver'",
                   "the implicit Euler system matrix is not positive definite (CholmodSolver: matrix not positive definite: pivot of column 12 "
                   "(node 4, component x) is not positive");

@@ -22,6 +22,23 @@ std::vector<AttributeOverride> neoHookeanLarge() {
     return {{"Beam/load.totalForce", "0 0 " + formatValue(-largeTipLoad())}, {"Beam/solver.loadSteps", "10"}};
 }
 
+// A force field seen as having no potential (its force and stiffness unchanged): the line search
+// of a non-conservative field (the natural monotonicity test) on the same problem.
+class WithoutPotential : public fem::ForceField {
+public:
+    explicit WithoutPotential(const fem::ForceField& field) : field_(field) {}
+    bool hasPotential() const override { return false; }
+    double calcEnergy(const Eigen::Ref<const Eigen::VectorXd>& x) const override { return field_.calcEnergy(x); }
+    void addForce(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> f) const override { field_.addForce(x, f); }
+    void addStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, fem::ElementMatrixSink& K) const override { field_.addStiffness(x, K); }
+    void addPositiveStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, fem::ElementMatrixSink& K) const override {
+        field_.addPositiveStiffness(x, K);
+    }
+
+private:
+    const fem::ForceField& field_;
+};
+
 }  // namespace
 
 // Reference: sample 1 of the same scene. The loads do not change between samples, so every later
@@ -108,6 +125,20 @@ TEST(StaticNewtonValidation, TrunkDroopsUnderGravityQuasiStatically) {
     EXPECT_LT(p.y(), -50.0);                        // it droops along the gravity
     EXPECT_LT(std::abs(p.z()) + std::abs(p.y()), 1.5 * 195.0);  // rotated, not stretched to the linear 630 mm
     EXPECT_LT((p - Eigen::Vector3d(0, 0, 20)).norm(), 1.05 * 175.0);  // within the free length from the base box
+
+    // The same problem with the line search of a field without potential reaches the same equilibrium.
+    fem::SoftBodyModel nonConservative = solver->getModel();
+    std::vector<std::unique_ptr<WithoutPotential>> wrapped;
+    for (const fem::ForceField*& field : nonConservative.forceFields) {
+        wrapped.push_back(std::make_unique<WithoutPotential>(*field));
+        field = wrapped.back().get();
+    }
+    fem::StaticNewton natural(nonConservative, fem::NewtonSettings{});
+    Eigen::VectorXd y = rest;
+    const fem::NewtonReport naturalReport = natural.solve(y, solver->getExternalForce());
+    std::printf("  without potential (natural monotonicity test): tip (%.3f %.3f %.3f) mm, %d Newton iterations, %d load pieces (%d retried)\n",
+                y[3 * tip], y[3 * tip + 1], y[3 * tip + 2], naturalReport.iterations, naturalReport.pieces, naturalReport.rejectedPieces);
+    EXPECT_LT((y - x).lpNorm<Eigen::Infinity>(), 1e-6 * 195.0);
 
     // The scene gives the same state, and keeps it at samples 2 and 3.
     for (long samples : {1L, 3L}) {
