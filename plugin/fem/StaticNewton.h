@@ -5,8 +5,8 @@
 // method (fem/Continuation.h):
 //   K(x_i) dx = r(x_i),  x_{i+1} = x_i + a dx,
 // with a backtracking line search on the total potential Pi = W - f_ext.x where the model has one
-// (SoftBodyModel::hasPotential), else on ||r|| (SOFA's corotational "large" force is not the
-// gradient of an energy). A trial where an element is undefined (an inverted NeoHookean element:
+// (SoftBodyModel::hasPotential), else Deuflhard's natural monotonicity test on the simplified Newton
+// correction (SOFA's corotational "large" force is not the gradient of an energy). A trial where an element is undefined (an inverted NeoHookean element:
 // W = +inf) is backed off. Converged when ||r||_2 <= residualTolerance * max(||f||_2, ||f_0||_2, 1 mN)
 // (f the load of the piece, f_0 the one of the piece's start state), or when a full Newton step is
 // below correctionTolerance (||dx||_inf, mm: the residual is then at round-off level), or when the
@@ -30,7 +30,10 @@
 // positive definite at a converged state (the start of a piece) is a NewtonError at once.
 //
 // The solver object is a workspace: it keeps the sparse pattern, the CHOLMOD analysis and the
-// last factor of K, which the constraint solver reuses for compliance solves (Eq. 4-5).
+// last factor of K, which the constraint solver reuses for compliance solves (Eq. 4-5), and the
+// last equilibrium it converged to with its load: solving that again (same x, same f_ext, bit for
+// bit) is converged at iteration 0 even where the criterion that accepted it was the correction
+// or the round-off floor, not ||r|| <= tolerance.
 #include "fem/CholmodSolver.h"
 #include "fem/SoftBodyModel.h"
 
@@ -90,6 +93,8 @@ private:
     SparseAssembler K_;
     CholmodSolver solver_;
     int positiveTangentFactorizations_ = 0;
+    Eigen::VectorXd lastSolution_, lastLoad_;  // the last equilibrium converged to, and its f_ext (free DOFs)
+    double lastResidual_ = 0;                  // ||r|| there (mN)
 };
 
 // "||r|| = 1.2e-3 mN" style list of a residual history, for messages.
