@@ -14,6 +14,13 @@
 // simplicial LDL^T without pivoting, fill-reducing ordering) and pos(S) from the eigenvalues of the
 // m x m matrix S. A held cable removes an unstable direction when it runs along it (S then has a
 // negative eigenvalue). Cost: one sparse LDL^T of K and m solves.
+//
+// A low-rank symmetric term may be added to K: K' = K + U diag(d) U^T (the cables' geometric
+// stiffness lambda d2L/dx2 = J^T G J, G = V diag(d) V^T, U = J^T V: stabilizing for a taut cable,
+// d > 0, destabilizing for a pushing one). With the r columns of nonzero d and s = sign(d),
+// scaling U to U |d|^1/2, the inertia of [K U; U^T -S^-1] taken both ways gives
+//   neg(K') = neg(K) + neg(-S^-1 - U^T K^-1 U) - #(s > 0),
+// and S' = H K'^-1 H^T by Woodbury, K'^-1 = K^-1 - K^-1 U (S^-1 + U^T K^-1 U)^-1 U^T K^-1.
 #include "fem/SparseAssembler.h"
 
 #include <Eigen/Core>
@@ -29,7 +36,9 @@ struct StabilityReport {
 
 // K: the assembled tangent (upper triangle, fixed DOFs with a unit diagonal, SparseAssembler.h);
 // H: m x 3n constraint rows (their entries on fixed DOFs are ignored). Throws std::invalid_argument
-// on a size mismatch.
-StabilityReport calcConstrainedStability(const SparseAssembler& K, const Eigen::MatrixXd& H);
+// on a size mismatch (also of U and d).
+// U (3n x r) and d (r) give the low-rank term above (none when U has no column).
+StabilityReport calcConstrainedStability(const SparseAssembler& K, const Eigen::MatrixXd& H,
+                                         const Eigen::MatrixXd& U = Eigen::MatrixXd(), const Eigen::VectorXd& d = Eigen::VectorXd());
 
 }  // namespace soro::fem
