@@ -4,6 +4,9 @@ target_sources(soro PRIVATE
   ConstraintMonitor.cpp
   ConstraintPoints.cpp
   ConstraintSolver.cpp
+  ConstraintStep.cpp
+  CoupledNewton.cpp
+  FactorReuse.cpp
   JacobianAnalysis.cpp
   PositionEffector.cpp
   registerComponents.cpp

@@ -12,6 +12,7 @@
 // length), -maxNegativeDisp <= delta_a <= maxPositiveDisp, |delta_a(k) - delta_a(k-1)| <=
 // maxDispVariation per sample. Omitted limits are infinite.
 #include "constraint/ConstraintPoints.h"
+#include "fem/Actuation.h"
 #include "fem/CableGeometry.h"
 
 #include <limits>
@@ -19,12 +20,8 @@
 
 namespace soro {
 
-// What an actuator is asked to do at a sample.
-struct ActuatorCommand {
-    enum class Kind { Displacement, Force, HoldForce };
-    Kind kind = Kind::HoldForce;
-    double value = 0;  // mm (Displacement) or mN (Force)
-};
+// What an actuator is asked to do at a sample (Displacement, Force or HoldForce; fem/Actuation.h).
+using ActuatorCommand = fem::ActuatorCommand;
 
 class CableBase : public Component {
 public:
@@ -59,6 +56,10 @@ public:
     void calcGeometricStiffness(const Eigen::VectorXd& x, double tension, Eigen::Ref<Eigen::MatrixXd> J,
                                 Eigen::Ref<Eigen::MatrixXd> G) const;
     int getCablePointCount() const { return static_cast<int>(selected_.size()); }
+    // The limits above for the actuation problem (fem/Actuation.h).
+    fem::ActuatorLimits getLimits() const {
+        return {minForce.get(), maxForce.get(), -maxNegativeDisp.get(), maxPositiveDisp.get(), maxDispVariation.get()};
+    }
     // The command at the start of a run.
     virtual ActuatorCommand getInitialCommand() const = 0;
 

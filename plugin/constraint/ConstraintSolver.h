@@ -34,6 +34,11 @@
 // when rate x change would reach 0.8 x the tolerance (the change allowed at most doubling from one
 // factor to the next). Measured against the exact W_ea (checkCompliance) in docs/constraints.md.
 // Actuators and effectors are found in this node and the nodes below it.
+// The run (ConstraintSolver.cpp) orchestrates three pieces: ConstraintStep.h (rows, W and the
+// actuation bound to this solver's cables and effectors; the equations in fem/Compliance.h and
+// fem/Actuation.h), CoupledNewton.h (the quasi-static sample) and FactorReuse.h (the dynamic sample
+// with one linearized step, exact or on a held factor); sub-stepped dynamic bodies are solved in
+// ConstraintSolver.cpp itself.
 #include "constraint/ConstraintSpace.h"
 #include "core/Component.h"
 #include "core/Sample.h"
@@ -105,6 +110,9 @@ public:
     // Rows of delta_e: the effectors' rows (3 per point, or their used directions) in order.
     int getEffectorRowCount() const;
     const SoftBodySolver& getSolver() const { return *solver_; }
+    // heldCompliance, parsed at init.
+    enum class HeldCompliance { Auto, Points, Solve };
+    HeldCompliance getHeldCompliance() const { return heldCompliance_; }
     const ConstraintState& getState(const SimTK::State& state) const;
     ConstraintState& updState(SimTK::State& state) const;
 
@@ -114,6 +122,7 @@ private:
     std::vector<const PositionEffector*> effectors_;
     std::vector<const MechanicalObject*> mappedPoints_;  // point sets to keep up to date in the State
     const DiscreteState<ConstraintState>* variable_ = nullptr;
+    HeldCompliance heldCompliance_ = HeldCompliance::Auto;
 };
 
 // The per-run side: computes and holds the ConstraintSpace; controllers set commands on it.

@@ -2,6 +2,7 @@
 
 #include "constraint/ConstraintSolver.h"
 #include "core/Scene.h"
+#include "fem/PseudoInverse.h"
 
 #include <Eigen/SVD>
 
@@ -35,18 +36,8 @@ JacobianReport analyzeJacobian(const Eigen::MatrixXd& Wea, const Eigen::MatrixXd
     report.Wea = analyzeSingularValues(Wea, rankTolerance);
     report.Waa = analyzeSingularValues(Waa, rankTolerance);
 
-    // W_aa^+ = V diag(1/s_i, s_i > cutoff) U^T from the SVD of W_aa; J = W_ea W_aa^+ (Eq. 12).
-    const Eigen::Index m = Waa.rows();
-    Eigen::MatrixXd WaaPlus = Eigen::MatrixXd::Zero(m, m);
-    if (m > 0) {
-        Eigen::JacobiSVD<Eigen::MatrixXd> svd(Waa, Eigen::ComputeFullU | Eigen::ComputeFullV);
-        const Eigen::VectorXd& s = svd.singularValues();
-        const double cutoff = rankTolerance * s[0];
-        Eigen::VectorXd inverse = Eigen::VectorXd::Zero(m);
-        for (Eigen::Index i = 0; i < m; ++i)
-            if (s[i] > cutoff) inverse[i] = 1.0 / s[i];
-        WaaPlus = svd.matrixV() * inverse.asDiagonal() * svd.matrixU().transpose();
-    }
+    // J = W_ea W_aa^+ (Eq. 12), W_aa^+ the pseudo-inverse dropping the same singular values.
+    const Eigen::MatrixXd WaaPlus = fem::calcPseudoInverse(Waa, rankTolerance);
     report.J = Wea * WaaPlus;
     report.Jac = analyzeSingularValues(report.J, rankTolerance);
     return report;

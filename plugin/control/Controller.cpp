@@ -7,7 +7,6 @@
 #include "core/Scene.h"
 #include "solver/StaticSolver.h"
 
-#include <Eigen/SVD>
 
 #include <algorithm>
 #include <cmath>
@@ -15,19 +14,6 @@
 #include <stdexcept>
 
 namespace soro {
-
-Eigen::MatrixXd calcPseudoInverse(const Eigen::MatrixXd& A, double rankTolerance) {
-    if (!(rankTolerance >= 0)) throw std::invalid_argument("calcPseudoInverse: rankTolerance must be >= 0");
-    if (A.size() == 0) return Eigen::MatrixXd::Zero(A.cols(), A.rows());
-    // A = U S V^T; A^+ = V S^+ U^T with the singular values above the relative cutoff inverted.
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
-    const Eigen::VectorXd& s = svd.singularValues();
-    const double cutoff = rankTolerance * s[0];
-    Eigen::VectorXd inverse = Eigen::VectorXd::Zero(s.size());
-    for (Eigen::Index i = 0; i < s.size(); ++i)
-        if (s[i] > cutoff) inverse[i] = 1.0 / s[i];
-    return svd.matrixV() * inverse.asDiagonal() * svd.matrixU().transpose();
-}
 
 // ---- Controller ----
 
@@ -93,7 +79,7 @@ void Controller::addToSystem(SystemBuilder&) {
     // The actuators' limits, as the commands are clamped to them.
     limits_.clear();
     for (const CableBase* a : solver_->getActuators())
-        limits_.push_back({a->minForce.get(), a->maxForce.get(), -a->maxNegativeDisp.get(), a->maxPositiveDisp.get(), a->maxDispVariation.get()});
+        limits_.push_back(a->getLimits());
 }
 
 std::unique_ptr<SampleTask> Controller::makeSampleTask(const RunContext& context) const {

@@ -34,6 +34,7 @@
 #include "control/RobotInterface.h"
 #include "core/Component.h"
 #include "core/Sample.h"
+#include "fem/PseudoInverse.h"
 
 #include <Eigen/Core>
 
@@ -44,18 +45,15 @@
 
 namespace soro {
 
-// The minimum-norm pseudo-inverse A^+ = V diag(1/s_i) U^T (Eigen::JacobiSVD), dropping the
-// singular values s_i <= rankTolerance * s_max (so a rank-deficient A gives a finite A^+, the
-// least-squares solution of least norm). For a full-row-rank e x m A (m >= e) it equals
-// A^T (A A^T)^-1 (Sec. II.B). Throws std::invalid_argument when rankTolerance < 0.
-Eigen::MatrixXd calcPseudoInverse(const Eigen::MatrixXd& A, double rankTolerance = 1e-9);
+// The minimum-norm pseudo-inverse A^+ (singular values <= rankTolerance x the largest dropped; for a
+// full-row-rank e x m A, m >= e, A^T (A A^T)^-1, Sec. II.B): fem/PseudoInverse.h, shared with the
+// Jacobian analysis.
+using fem::calcPseudoInverse;
 
-// The limits of actuator i, from its CableBase attributes (infinite when not given).
-struct ActuatorLimits {
-    double minForce = 0, maxForce = 0;                // mN
-    double minDisplacement = 0, maxDisplacement = 0;  // mm: -maxNegativeDisp, maxPositiveDisp
-    double maxDisplacementVariation = 0;              // mm per sample
-};
+// The limits of actuator i, from its CableBase attributes (infinite when not given): minForce,
+// maxForce (mN), minDisplacement = -maxNegativeDisp, maxDisplacement = maxPositiveDisp (mm),
+// maxDisplacementVariation (mm per sample); fem/Actuation.h, shared with the actuation QP.
+using ActuatorLimits = fem::ActuatorLimits;
 
 // What a law sees at sample k. Sizes: m actuators, e effector rows.
 struct ControlContext {

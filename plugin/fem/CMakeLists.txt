@@ -17,6 +17,9 @@ soro_numerics_library(soro_fem
   BarycentricEmbedding.cpp
   CableGeometry.cpp
   BoxQP.cpp
+  Actuation.cpp
+  Compliance.cpp
+  PseudoInverse.cpp
 )
 # CHOLMOD stays private: no soro_fem header includes cholmod.h (CholmodSolver is a pimpl).
 target_link_libraries(soro_fem PRIVATE soro_cholmod ${CMAKE_DL_LIBS})

@@ -1,0 +1,198 @@
+#include "constraint/ConstraintStep.h"
+
+#include "constraint/PositionEffector.h"
+#include "fem/Compliance.h"
+#include "softbody/MechanicalObject.h"
+#include "solver/SoftBodySolver.h"
+
+#include <cmath>
+
+namespace soro {
+
+ConstraintStep::ConstraintStep(const ConstraintSolver& component) : component_(component) {
+    for (const CableBase* a : component.getActuators()) {
+        commands_.push_back(a->getInitialCommand());
+        limits_.push_back(a->getLimits());
+    }
+    space_.actuators = component.getActuators();
+    space_.effectors = component.getEffectors();
+    effectorRows_ = component.getEffectorRowCount();
+}
+
+Eigen::VectorXd ConstraintStep::calcExternalForce() const {
+    const Eigen::VectorXd& fixed = component_.getSolver().getExternalForce();
+    return externalLoad_.size() ? Eigen::VectorXd(fixed + externalLoad_) : fixed;
+}
+
+void ConstraintStep::setExternalLoad(const Eigen::VectorXd& f) {
+    if (f.size() != component_.getSolver().getExternalForce().size())
+        throw std::invalid_argument(component_.describe() + ": an external load of " + std::to_string(f.size()) + " values for " +
+                                    std::to_string(component_.getSolver().getExternalForce().size()) + " DOFs");
+    externalLoad_ = f;
+}
+
+// ---- Rows and values ----
+
+Eigen::MatrixXd ConstraintStep::calcActuatorRows(const Eigen::VectorXd& x) const {
+    const auto& actuators = component_.getActuators();
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(actuators.size()), x.size());
+    for (size_t i = 0; i < actuators.size(); ++i) actuators[i]->addRow(x, H.middleRows(static_cast<Eigen::Index>(i), 1));
+    return H;
+}
+
+Eigen::MatrixXd ConstraintStep::calcEffectorRows(const Eigen::VectorXd& x) const {
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(effectorRows_, x.size());
+    int row = 0;
+    for (const PositionEffector* e : component_.getEffectors()) {
+        e->addRows(x, H.middleRows(row, e->getRowCount()));
+        row += e->getRowCount();
+    }
+    return H;
+}
+
+Eigen::VectorXd ConstraintStep::calcShortening(const Eigen::VectorXd& x) const {
+    const auto& actuators = component_.getActuators();
+    Eigen::VectorXd d(static_cast<Eigen::Index>(actuators.size()));
+    for (size_t i = 0; i < actuators.size(); ++i) d[i] = actuators[i]->getRestLength() - actuators[i]->calcLength(x);
+    return d;
+}
+
+Eigen::VectorXd ConstraintStep::calcEffectorValues(const Eigen::VectorXd& x) const {
+    Eigen::VectorXd values(effectorRows_);
+    int row = 0;
+    for (const PositionEffector* e : component_.getEffectors()) {
+        values.segment(row, e->getRowCount()) = e->calcValues(x);
+        row += e->getRowCount();
+    }
+    return values;
+}
+
+Eigen::VectorXd ConstraintStep::calcCableLengths(const Eigen::VectorXd& x) const {
+    const auto& actuators = component_.getActuators();
+    Eigen::VectorXd lengths(static_cast<Eigen::Index>(actuators.size()));
+    for (size_t i = 0; i < actuators.size(); ++i) lengths[i] = actuators[i]->calcLength(x);
+    return lengths;
+}
+
+Eigen::VectorXd ConstraintStep::getEffectorGoals() const {
+    Eigen::VectorXd goals(effectorRows_);
+    int row = 0;
+    for (const PositionEffector* e : component_.getEffectors()) {
+        goals.segment(row, e->getRowCount()) = e->getGoalValues();
+        row += e->getRowCount();
+    }
+    return goals;
+}
+
+void ConstraintStep::calcGeometricStiffness(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda, Eigen::MatrixXd& J,
+                                            Eigen::MatrixXd& G) const {
+    const auto& actuators = component_.getActuators();
+    Eigen::Index points = 0;
+    for (const CableBase* a : actuators) points += 3 * a->getCablePointCount();
+    J = Eigen::MatrixXd::Zero(points, x.size());
+    G = Eigen::MatrixXd::Zero(points, points);
+    Eigen::Index at = 0;
+    for (size_t i = 0; i < actuators.size(); ++i) {
+        const Eigen::Index k = 3 * actuators[i]->getCablePointCount();
+        actuators[i]->calcGeometricStiffness(x, lambda[static_cast<Eigen::Index>(i)], J.middleRows(at, k), G.block(at, at, k, k));
+        at += k;
+    }
+}
+
+// ---- Linearization and actuation ----
+
+Eigen::MatrixXd ConstraintStep::linearize(SoftBodyStepper& stepper, const Eigen::VectorXd& x, const Eigen::VectorXd* residual,
+                                          Eigen::VectorXd* z, const Eigen::VectorXd* tensions, bool refactor) {
+    // The rows at x (and the cables' geometric stiffness).
+    Eigen::MatrixXd Ha, He, J, G;
+    {
+        PhaseTimer timer(space_.timing.rows);
+        Ha = calcActuatorRows(x);
+        He = calcEffectorRows(x);
+        if (tensions) calcGeometricStiffness(x, *tensions, J, G);
+    }
+    // The operator's factor.
+    fem::CholmodSolver* factor;
+    {
+        PhaseTimer timer(space_.timing.factorization);
+        factor = refactor ? &stepper.updOperatorFactor(x) : &stepper.updLastFactor();
+    }
+    // Y, W and delta_free in one multi-column solve.
+    PhaseTimer timer(space_.timing.compliance);
+    fem::Compliance c = fem::calcCompliance(*factor, Ha, He, residual, J, G);
+    space_.Waa = std::move(c.Waa);
+    space_.Wea = std::move(c.Wea);
+    space_.deltaAFree = calcShortening(x);
+    space_.deltaEFree = calcEffectorValues(x);
+    if (residual) {
+        *z = std::move(c.z);
+        space_.deltaAFree += Ha * *z;
+        space_.deltaEFree += He * *z;
+    }
+    return std::move(c.Y);
+}
+
+Eigen::VectorXd ConstraintStep::solveTensions(const Eigen::VectorXd& lambdaPrev, const Eigen::VectorXd& deltaAPrev) {
+    const fem::ActuationProblem problem = fem::setUpActuation(space_.Waa, space_.deltaAFree, lambdaPrev, deltaAPrev, commands_, limits_);
+    // Displacement targets need W_aa nonsingular on the cables they drive.
+    const fem::TargetDependence dependence = fem::findDependentTargets(space_.Waa, problem);
+    if (dependence.dependent) {
+        std::string names;
+        for (int i : dependence.along) names += (names.empty() ? "" : ", ") + component_.getActuators()[i]->describe();
+        if (dependence.indefinite)
+            throw StepFailure(component_.describe() + ": W_aa is not positive definite at sample " + std::to_string(sampleIndex_) +
+                              " (smallest eigenvalue " + formatValue(dependence.smallest) + ", largest " + formatValue(dependence.largest) +
+                              " mm/mN, along " + names +
+                              "): the body's tangent with the cables' geometric stiffness is indefinite there (the "
+                              "robot buckling or snapping through under the tensions?)");
+        throw std::runtime_error(component_.describe() + ": W_aa is singular at sample " + std::to_string(sampleIndex_) +
+                                 " (smallest eigenvalue " + formatValue(dependence.smallest) + ", largest " +
+                                 formatValue(dependence.largest) + " mm/mN): the rows of " + names +
+                                 " are linearly dependent (for example two cables along the same path), so their tensions are undetermined");
+    }
+    // The box QP.
+    fem::Actuation actuation;
+    try {
+        actuation = fem::solveActuation(space_.Waa, problem, lambdaPrev, component_.maxIterations.get());
+    } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(component_.describe() + ": " + e.what());
+    }
+    if (!actuation.qp.converged)
+        throw std::runtime_error(component_.describe() + ": the actuation QP did not converge in " + std::to_string(actuation.qp.iterations) +
+                                 " iterations (KKT residual " + formatValue(actuation.qp.kktResidual) + ")");
+    space_.solverIterations = actuation.qp.iterations;
+    space_.solverResidual = actuation.qp.kktResidual;
+    space_.saturated = actuation.saturated;
+    return actuation.lambda;
+}
+
+// ---- Results ----
+
+void ConstraintStep::setResults(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda, const SampleInfo& sample) {
+    space_.lambda = lambda;
+    space_.deltaA = calcShortening(x);
+    space_.deltaE = calcEffectorValues(x);
+    space_.cableLength = calcCableLengths(x);
+    space_.effectorGoal = getEffectorGoals();
+    space_.sample = sample.index;
+    space_.time = sample.time;
+}
+
+namespace {
+
+void updatePoints(SimTK::State& state, const ConstraintPoints& points, const Eigen::VectorXd& x) {
+    if (!points.getMapping()) return;
+    std::vector<Vec3> p;
+    points.calcPositions(x, p);
+    SoftBodyState& s = points.getPointsObject().updState(state);
+    for (size_t i = 0; i < p.size(); ++i) s.x.segment<3>(3 * i) = p[i];
+}
+
+}  // namespace
+
+void ConstraintStep::updateMappedPoints(SimTK::State& state, const Eigen::VectorXd& x) const {
+    for (const CableBase* a : component_.getActuators()) updatePoints(state, a->getPoints(), x);
+    for (const PositionEffector* e : component_.getEffectors()) updatePoints(state, e->getPoints(), x);
+}
+
+}  // namespace soro

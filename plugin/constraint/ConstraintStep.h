@@ -1,0 +1,93 @@
+#pragma once
+// The pieces of a ConstraintSolver sample that its regimes share (ConstraintSolver.h): the rows
+// and values of its actuators and effectors at body positions x, the linearization (rows H_a and
+// H_e, the operator's factor, Y = A^-1 H_a^T, W_aa, W_ea and delta_free into the ConstraintSpace;
+// fem/Compliance.h) and the actuation (lambda from the commands by the box QP; fem/Actuation.h).
+// The numerics are in fem/; this class binds them to the scene's cables and effectors, keeps the
+// run's commands and the ConstraintSpace, times the phases and words the errors. Per run.
+#include "constraint/ConstraintSolver.h"
+#include "fem/Actuation.h"
+
+#include <chrono>
+#include <stdexcept>
+
+namespace soro {
+
+using Clock = std::chrono::steady_clock;
+inline double msSince(Clock::time_point start) { return std::chrono::duration<double, std::milli>(Clock::now() - start).count(); }
+
+// Adds the wall time of its scope to a counter (ms).
+class PhaseTimer {
+public:
+    explicit PhaseTimer(double& counter) : counter_(counter), start_(Clock::now()) {}
+    ~PhaseTimer() { counter_ += msSince(start_); }
+
+private:
+    double& counter_;
+    Clock::time_point start_;
+};
+
+// A failure that smaller steps may avoid: Newton not converging on a quasi-static sample, or
+// W_aa not positive definite at an iterate (the continuation retries those; a singular W_aa,
+// dependent cables, is not retried: no step size changes it).
+struct StepFailure : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+class ConstraintStep {
+public:
+    explicit ConstraintStep(const ConstraintSolver& component);
+
+    const ConstraintSolver& getComponent() const { return component_; }
+    int getActuatorCount() const { return static_cast<int>(commands_.size()); }
+    ConstraintSpace& updSpace() { return space_; }
+    const ConstraintSpace& getSpace() const { return space_; }
+    // The actuators' commands of the sample (controllers set them; the continuation scales them).
+    std::vector<ActuatorCommand>& updCommands() { return commands_; }
+    const std::vector<fem::ActuatorLimits>& getLimits() const { return limits_; }
+    // The sample being solved (for messages).
+    void setSampleIndex(long index) { sampleIndex_ = index; }
+
+    // f_ext of the solver (gravity, constant loads) plus the run's external load, if any.
+    Eigen::VectorXd calcExternalForce() const;
+    void setExternalLoad(const Eigen::VectorXd& f);
+
+    // Rows and values at body positions x (3n): H_a (m x 3n), H_e (e x 3n), delta_a = L0 - L(x)
+    // (m, mm), delta_e (e, mm), cable lengths (m, mm); the goals of the effector rows (e, mm).
+    Eigen::MatrixXd calcActuatorRows(const Eigen::VectorXd& x) const;
+    Eigen::MatrixXd calcEffectorRows(const Eigen::VectorXd& x) const;
+    Eigen::VectorXd calcShortening(const Eigen::VectorXd& x) const;
+    Eigen::VectorXd calcEffectorValues(const Eigen::VectorXd& x) const;
+    Eigen::VectorXd calcCableLengths(const Eigen::VectorXd& x) const;
+    Eigen::VectorXd getEffectorGoals() const;
+    // All cables' geometric stiffness at tensions lambda, J (stacked) and G (block diagonal).
+    void calcGeometricStiffness(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda, Eigen::MatrixXd& J, Eigen::MatrixXd& G) const;
+
+    // Rows, operator factor and compliance at x (Eq. 4-5) into the space: W_aa, W_ea and
+    // delta_free = delta(x) + H z, z = A^-1 r the Newton correction of a residual r (none: z = 0);
+    // with tensions, the cables' geometric stiffness in A. The factor is the stepper's operator at
+    // x (refactor) or its last one. Returns Y = A^-1 H_a^T.
+    Eigen::MatrixXd linearize(SoftBodyStepper& stepper, const Eigen::VectorXd& x, const Eigen::VectorXd* residual = nullptr,
+                              Eigen::VectorXd* z = nullptr, const Eigen::VectorXd* tensions = nullptr, bool refactor = true);
+    // lambda from the commands on the space's W_aa and delta_a_free (the box QP from lambda_prev;
+    // delta_a_prev for the displacement limits); sets the space's saturation flags and the QP's
+    // iterations and KKT residual. Throws std::runtime_error naming the solver (QP not converging,
+    // W_aa singular on the driven cables), StepFailure when W_aa is indefinite there.
+    Eigen::VectorXd solveTensions(const Eigen::VectorXd& lambdaPrev, const Eigen::VectorXd& deltaAPrev);
+
+    // The measured results at x_{k+1} into the space: lambda, delta_a, delta_e, lengths, goals.
+    void setResults(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda, const SampleInfo& sample);
+    // The mapped point sets of the actuators and effectors at x, in the State.
+    void updateMappedPoints(SimTK::State& state, const Eigen::VectorXd& x) const;
+
+private:
+    const ConstraintSolver& component_;
+    std::vector<ActuatorCommand> commands_;
+    std::vector<fem::ActuatorLimits> limits_;
+    ConstraintSpace space_;
+    int effectorRows_ = 0;
+    long sampleIndex_ = 0;
+    Eigen::VectorXd externalLoad_;  // setExternalLoad (3n, mN); empty: none
+};
+
+}  // namespace soro
