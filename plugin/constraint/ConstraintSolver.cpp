@@ -115,17 +115,24 @@ class Task : public ConstraintSolverTask {
 public:
     Task(const ConstraintSolver& component, double dt)
         : component_(component), step_(component), stepper_(component.getSolver().makeStepper(dt)) {
+        // The regime of the body, once: quasi-static or dynamic (and then whether it can hold a factor).
+        quasiStatic_ = stepper_->asQuasiStatic();
+        dynamic_ = stepper_->asDynamic();
         if (component.checkCompliance.get()) checkStepper_ = component.getSolver().makeStepper(dt);
-        if (stepper_->canReuseFactor()) reuse_ = std::make_unique<FactorReuse>(step_, *stepper_, checkStepper_.get());
+        if (dynamic_ && dynamic_->canReuseFactor())
+            reuse_ = std::make_unique<FactorReuse>(step_, *dynamic_, checkStepper_ ? checkStepper_->asDynamic() : nullptr);
     }
     Phase getPhase() const override { return Phase::Solve; }
     const ConstraintSpace& getConstraintSpace() const override { return step_.getSpace(); }
     void setCommand(int actuator, const ActuatorCommand& command) override { step_.updCommands().at(actuator) = command; }
     void setExternalLoad(const Eigen::VectorXd& f) override { step_.setExternalLoad(f); }
     void setPointMasses(const std::vector<fem::PointMass>& masses) override {
+        if (!dynamic_)
+            throw std::runtime_error(component_.describe() + ": a point mass needs a dynamic soft-body solver (EulerImplicitSolver), not " +
+                                     component_.getSolver().describe());
         try {
-            stepper_->setPointMasses(masses);
-            if (checkStepper_) checkStepper_->setPointMasses(masses);
+            dynamic_->setPointMasses(masses);
+            if (checkStepper_) checkStepper_->asDynamic()->setPointMasses(masses);
         } catch (const std::exception& e) {
             throw std::runtime_error(component_.describe() + ": " + e.what());
         }
@@ -152,15 +159,14 @@ public:
         const Clock::time_point start = Clock::now();
         double checkMs = 0;
 
-        Eigen::VectorXd r;
         if (sample.index == 0) {
             // The initial sample: the constraint space at rest, no motion.
             if (reuse_) reuse_->atInitialSample(x);
             else step_.linearize(*stepper_, x);
-        } else if (stepper_->calcResidual(x, step_.calcExternalForce(), r)) {
+        } else if (quasiStatic_) {
             // Quasi-static: Newton on the coupled problem f_ext + f(x) + H(x)^T lambda = 0 with the
             // actuator conditions (CoupledNewton.h).
-            CoupledNewton(step_, *stepper_).solveWithContinuation(x, lambda, constraints.deltaA, sample);
+            CoupledNewton(step_, *quasiStatic_).solveWithContinuation(x, lambda, constraints.deltaA, sample);
         } else if (reuse_) {
             // Dynamic, one linearized implicit step on a factor that may be held (FactorReuse.h).
             lambda = reuse_->solveSample(x, v, lambdaPrev, constraints.deltaA, checkMs);
@@ -181,8 +187,10 @@ public:
         // The measured results at x_{k+1}; back into the State: the body, the tensions, the mapped points.
         step_.setResults(x, lambda, sample);
         bodyState.x = x;
-        if (sample.index > 0 && !r.size()) bodyState.v = v;
-        if (r.size()) bodyState.v.setZero();
+        if (sample.index > 0) {
+            if (quasiStatic_) bodyState.v.setZero();  // at rest at each equilibrium
+            else bodyState.v = v;
+        }
         constraints.lambda = lambda;
         constraints.deltaA = space.deltaA;
         step_.updateMappedPoints(state, x);
@@ -199,13 +207,13 @@ private:
         ConstraintSpace& space = step_.updSpace();
         const int m = step_.getActuatorCount();
         Eigen::VectorXd lambda = lambdaPrev;
-        for (int s = 0; s < stepper_->getSubsteps(); ++s) {
+        for (int s = 0; s < dynamic_->getSubsteps(); ++s) {
             const Eigen::VectorXd lambdaStart = lambda;
             Eigen::VectorXd load = step_.calcExternalForce();
             if (m > 0) load += step_.calcActuatorRows(x).transpose() * lambdaStart;
             {
                 PhaseTimer timer(space.timing.freeMotion);
-                stepper_->freeMotionSubstep(x, v, load);
+                dynamic_->freeMotionSubstep(x, v, load);
             }
             Eigen::MatrixXd Y = step_.linearize(*stepper_, x);
             if (m > 0) {
@@ -220,6 +228,8 @@ private:
     const ConstraintSolver& component_;
     ConstraintStep step_;
     std::unique_ptr<SoftBodyStepper> stepper_;
+    QuasiStaticStepper* quasiStatic_ = nullptr;      // the stepper in its regime: one of the two
+    DynamicStepper* dynamic_ = nullptr;
     std::unique_ptr<SoftBodyStepper> checkStepper_;  // checkCompliance: exact factors at every sample
     std::unique_ptr<FactorReuse> reuse_;             // steppers that can hold a factor over samples
     bool hold_ = false;                              // setHold

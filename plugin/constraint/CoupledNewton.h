@@ -19,7 +19,7 @@ namespace soro {
 
 class CoupledNewton {
 public:
-    CoupledNewton(ConstraintStep& step, SoftBodyStepper& stepper) : step_(step), stepper_(stepper) {}
+    CoupledNewton(ConstraintStep& step, QuasiStaticStepper& stepper) : step_(step), stepper_(stepper) {}
     // Solves the sample from (x, lambda) = (x_k, lambda_k) with the step's commands; delta_a_prev
     // = delta_a,k. Throws StepFailure when no subdivision converges, std::runtime_error as
     // ConstraintStep::solveTensions.
@@ -30,7 +30,7 @@ private:
     void solveCoupled(Eigen::VectorXd& x, Eigen::VectorXd& lambda, const Eigen::VectorXd& deltaAPrev, const SampleInfo& sample);
 
     ConstraintStep& step_;
-    SoftBodyStepper& stepper_;
+    QuasiStaticStepper& stepper_;
 };
 
 }  // namespace soro

@@ -9,7 +9,7 @@
 
 namespace soro {
 
-FactorReuse::FactorReuse(ConstraintStep& step, SoftBodyStepper& stepper, SoftBodyStepper* checkStepper)
+FactorReuse::FactorReuse(ConstraintStep& step, DynamicStepper& stepper, DynamicStepper* checkStepper)
     : step_(step), component_(step.getComponent()), stepper_(stepper), checkStepper_(checkStepper) {}
 
 void FactorReuse::atInitialSample(const Eigen::VectorXd& x) {

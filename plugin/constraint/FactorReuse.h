@@ -27,7 +27,7 @@ namespace soro {
 class FactorReuse {
 public:
     // checkStepper: a second stepper for checkCompliance, or nullptr.
-    FactorReuse(ConstraintStep& step, SoftBodyStepper& stepper, SoftBodyStepper* checkStepper);
+    FactorReuse(ConstraintStep& step, DynamicStepper& stepper, DynamicStepper* checkStepper);
     // The initial sample: the constraint space at rest; its factor, A(x_0), is held.
     void atInitialSample(const Eigen::VectorXd& x);
     // Sample k >= 1 from (x_k, v_k) with lambda_k and delta_a,k: advances (x, v), returns
@@ -52,8 +52,8 @@ private:
 
     ConstraintStep& step_;
     const ConstraintSolver& component_;
-    SoftBodyStepper& stepper_;
-    SoftBodyStepper* checkStepper_;                  // checkCompliance: exact factors at every sample
+    DynamicStepper& stepper_;
+    DynamicStepper* checkStepper_;                   // checkCompliance: exact factors at every sample
     Eigen::VectorXd xRefactored_;                    // where the held factor was made
     int samplesOnFactor_ = 0;                        // steps taken with it
     std::unique_ptr<fem::TetElements> elements_;     // complianceTolerance: the body's elements,

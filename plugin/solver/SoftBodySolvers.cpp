@@ -13,7 +13,7 @@ namespace soro {
 namespace {
 
 // Quasi-static: Newton to equilibrium; the operator is K at the equilibrium reached.
-class StaticStepper : public SoftBodyStepper {
+class StaticStepper : public QuasiStaticStepper {
 public:
     explicit StaticStepper(const StaticSolver& solver) : solver_(solver), newton_(solver.getModel(), settingsOf(solver)) {
         fem::setBlasThreads(solver.getBlasThreads());
@@ -36,13 +36,13 @@ public:
     }
     fem::CholmodSolver& updLastFactor() override { return newton_.updFactor(); }
     void correct(Eigen::VectorXd& x, Eigen::VectorXd&, const Eigen::VectorXd& dx) const override { x += dx; }
-    bool calcResidual(const Eigen::VectorXd& x, const Eigen::VectorXd& load, Eigen::VectorXd& r) const override {
+    void calcResidual(const Eigen::VectorXd& x, const Eigen::VectorXd& load, Eigen::VectorXd& r) const override {
         const fem::SoftBodyModel& model = newton_.getModel();
         model.calcInternalForce(x, r);
         r += load;
         model.zeroFixed(r);
-        return true;
     }
+    bool hasPotential() const override { return newton_.getModel().hasPotential(); }
 
 private:
     static fem::NewtonSettings settingsOf(const StaticSolver& s) {
@@ -60,7 +60,7 @@ private:
 
 // Backward Euler, `substeps` steps per sample; the operator is the A of the last step (the
 // linearized implicit step with the constraint force added is then exact in A).
-class ImplicitEulerStepper : public SoftBodyStepper {
+class ImplicitEulerStepper : public DynamicStepper {
 public:
     ImplicitEulerStepper(const EulerImplicitSolver& solver, double dt)
         : solver_(solver), euler_(solver.getModel(), settingsOf(solver)), h_(dt / solver.substeps.get()) {
