@@ -15,8 +15,9 @@
 // `tolerance`, so each sample ends at the exact nonlinear equilibrium; their W includes the
 // cables' geometric stiffness (lambda d2L/dx2, by Woodbury). The corotational tangent leaves out
 // the derivative of the rotations, so Newton converges linearly at large rotations and can
-// overshoot: a correction larger than the previous one is halved, and a sample where Newton still
-// does not converge is solved again in pieces (newtonSubdivisions); newtonRefactorEvery = k > 1
+// overshoot: a line search on the residual norm of the coupled problem shortens the step, and a
+// sample where Newton still does not converge is walked in pieces of adaptive size
+// (continuationPieces, CoupledNewton.h); newtonRefactorEvery = k > 1
 // refactors the tangent every k iterations only (modified Newton). Dynamic bodies take one linearized
 // implicit step (as SOFA does) and their W excludes it, as SoftRobots' does; sub-stepped ones
 // (EulerImplicitSolver substeps > 1) repeat 1-5 on every substep with the sample's commands. lambda is kept in the
@@ -69,11 +70,12 @@ public:
                                   "every one, full Newton); in between, the held factor (modified Newton: cheaper iterations; W "
                                   "then uses the tangent of the sample's first iteration)",
                                   Check().atLeast(1)};
-    Attr<int> newtonSubdivisions{this, "newtonSubdivisions", 4, "",
-                                 "Quasi-static bodies: when Newton does not converge on a sample's commands, solve the sample again "
-                                 "in 2, 4, ... 2^this pieces, the commands interpolated from the start of the sample (continuation; "
-                                 "the same equilibrium); 0: fail at once",
-                                 Check().range(0, 10)};
+    Attr<int> continuationPieces{this, "continuationPieces", 32, "",
+                                 "Quasi-static bodies: when Newton does not converge on a sample's commands, walk the commands "
+                                 "from the start of the sample to them in pieces (adaptive continuation: a piece that fails is "
+                                 "retried at half its size from the last converged one, the piece after a converged one is twice as "
+                                 "large; the same equilibrium), up to this many pieces tried, converged or not; 1: fail at once",
+                                 Check().range(1, 4096)};
     Attr<int> refactorEvery{this, "refactorEvery", 1, "",
                             "Dynamic bodies: factor the operator A at most every this many samples (1: every sample, exact); "
                             "in between the free motion and W use the last factor",

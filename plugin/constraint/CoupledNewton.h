@@ -4,15 +4,30 @@
 // from x_k. Each iteration is the step of design.md on the linearization at x: the correction z
 // of the force residual and Y = K^-1 H_a^T with the cables' geometric stiffness in K (by Woodbury,
 // fem/Compliance.h), the tensions from the box QP on delta_a_free + W_aa (lambda_new - lambda),
-// then dx = z + Y (lambda_new - lambda). Converged when ||dx||_inf <= tolerance; W and delta_free
-// are those of the last iteration. A correction larger than the previous one is halved, with the
-// tension change (the approximate corotational tangent overshooting).
-// Continuation: when Newton does not converge on the sample's commands, the sample is solved
-// again from x_k in 2, 4, ... 2^newtonSubdivisions pieces, the commands interpolated from the
-// actuators' state at x_k (displacement targets, within their limits, from delta_a,k; forces from
-// lambda_k), each piece a Newton solve from the previous one's equilibrium. The equilibrium is the
-// same (it depends on the final commands only); the path to it is shorter per piece, where the
-// approximate tangent still converges.
+// then (dx, dlambda) = (z + Y (lambda_new - lambda), lambda_new - lambda), taken in full. Converged
+// when ||a dx||_inf <= tolerance (a >= 1/2, the step taken); W and delta_free are those of the last
+// iteration.
+//
+// A correction larger than the previous one (the corotational tangent, which leaves out the
+// derivative of the rotations, overshooting at large rotations: corrections alternating instead of
+// shrinking) is shortened by a line search on the residual norm of the coupled problem (the force
+// field may have no potential): the merit is
+//   phi(x, lambda) = sqrt(||r||^2 + ||c||^2 / w^2),   r = f_ext + f(x) + H_a^T lambda (free DOFs, mN),
+// c the actuator conditions (mm: delta_a - target for a displacement target whose tension is
+// inside its bounds; the wrong-signed part of it at a bound; 0 for a force), w = max_i W_aa,ii
+// (mm/mN, so c / w is a tension); the step (x, lambda) += a (dx, dlambda) takes the first a = 1,
+// 1/2, ..., 1/512 with phi(a) <= (1 - 1e-4 a) phi(0) (Armijo), a = 1/2 when none does (round-off,
+// or no descent along an approximate tangent). The residual of the accepted point is the next
+// iteration's. Corrections that shrink are taken in full without a merit evaluation (a line search
+// there cost extra residuals and stalled at the round-off floor of phi near convergence).
+//
+// Continuation (fem/Continuation.h, fem::AdaptiveContinuation): when Newton does not converge on
+// the sample's commands, the commands are interpolated from the actuators' state at x_k
+// (displacement targets, within their limits, from delta_a,k; forces from lambda_k) and walked to
+// the final ones in pieces: a piece that fails is retried at half its size from the last converged
+// piece, the piece after a converged one is twice as large, up to continuationPieces pieces tried
+// (converged or not). The equilibrium is the same (it depends on the final commands only); the
+// path to it is shorter per piece, where the approximate tangent still converges.
 #include "constraint/ConstraintStep.h"
 
 namespace soro {
@@ -21,13 +36,17 @@ class CoupledNewton {
 public:
     CoupledNewton(ConstraintStep& step, QuasiStaticStepper& stepper) : step_(step), stepper_(stepper) {}
     // Solves the sample from (x, lambda) = (x_k, lambda_k) with the step's commands; delta_a_prev
-    // = delta_a,k. Throws StepFailure when no subdivision converges, std::runtime_error as
-    // ConstraintStep::solveTensions.
+    // = delta_a,k. Throws StepFailure when the continuation runs out of pieces, std::runtime_error
+    // as ConstraintStep::solveTensions.
     void solveWithContinuation(Eigen::VectorXd& x, Eigen::VectorXd& lambda, const Eigen::VectorXd& deltaAPrev, const SampleInfo& sample);
 
 private:
-    // One Newton solve on the step's current commands.
-    void solveCoupled(Eigen::VectorXd& x, Eigen::VectorXd& lambda, const Eigen::VectorXd& deltaAPrev, const SampleInfo& sample);
+    // One Newton solve on the step's current commands; the corrections (mm) in history.
+    void solveCoupled(Eigen::VectorXd& x, Eigen::VectorXd& lambda, const Eigen::VectorXd& deltaAPrev, std::vector<double>& history);
+    // The force residual r at (x, lambda) and the merit phi with the conditions' scale w.
+    void calcResidual(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda, Eigen::VectorXd& r) const;
+    double calcMerit(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda, const Eigen::VectorXd& r, const Eigen::VectorXd& deltaAPrev,
+                     double w) const;
 
     ConstraintStep& step_;
     QuasiStaticStepper& stepper_;

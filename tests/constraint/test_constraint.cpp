@@ -207,9 +207,11 @@ TEST(Constraint, LargePullReachesThePathIndependentEquilibrium) {
 
 TEST(Constraint, ContinuationSolvesAPullThatOneNewtonSolveCannot) {
     // The corotational beam held by two-sided cables along one side and the bottom, its top cable
-    // shortened 6 mm at once: the tip moves by about 33 mm and twists. In one piece an iterate
-    // makes W_aa indefinite (the approximate tangent overshooting into a buckled state); with
-    // newtonSubdivisions the sample is solved again in pieces, and reaches the equilibrium of six
+    // shortened 6 mm at once: the tip moves by about 33 mm and twists. The approximate tangent
+    // converges linearly there; with the line search on the overshooting corrections one Newton
+    // solve reaches the equilibrium, in many iterations (with the fixed halving it used to make
+    // W_aa indefinite at an iterate). With few iterations per solve it does not; with
+    // continuationPieces the sample is walked in pieces, and reaches the equilibrium of six
     // samples of 1 mm each (quasi-static elasticity has no path dependence).
     auto beam = [](const std::string& solverAttributes, const std::string& northAttributes) {
         const std::string twoSided = R"(value="0" minForce="-1e9")";
@@ -217,21 +219,27 @@ TEST(Constraint, ContinuationSolvesAPullThatOneNewtonSolveCannot) {
                                                  {"East", "east", "50 9 5  99 9 5", "-10 9 5", twoSided},
                                                  {"Bottom", "bottom", "50 5 1  99 5 1", "-10 5 1", twoSided}});
         s.replace(s.find(R"(<ConstraintSolver name="constraints"/>)"), 38,
-                  R"(<ConstraintSolver name="constraints" tolerance="1e-9" newtonIterations="200" )" + solverAttributes + "/>");
+                  R"(<ConstraintSolver name="constraints" tolerance="1e-9" )" + solverAttributes + "/>");
         return s;
     };
     const std::string atOnce = R"(value="6" minForce="-1e9")";
+    const Result whole = run(beam(R"(newtonIterations="200" continuationPieces="1")", atOnce), 1);
+    std::printf("one piece: %d Newton iterations\n", whole.space.newtonIterations);
     try {
-        run(beam(R"(newtonSubdivisions="0")", atOnce), 1);
-        ADD_FAILURE() << "expected the one-piece solve to fail";
+        run(beam(R"(newtonIterations="50" continuationPieces="1")", atOnce), 1);
+        ADD_FAILURE() << "expected the one-piece solve in 50 iterations to fail";
     } catch (const std::exception& e) {
-        EXPECT_NE(std::string(e.what()).find("W_aa is not positive definite at sample 1"), std::string::npos) << e.what();
-        EXPECT_NE(std::string(e.what()).find("buckling or snapping through"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("the constrained Newton iterations did not converge at sample 1 (corrections, mm: "),
+                  std::string::npos)
+            << e.what();
     }
-    const Result pieces = run(beam(R"(newtonSubdivisions="4")", atOnce), 1);
-    const Result steps = run(beam(R"(newtonSubdivisions="0")", R"(value="6" minForce="-1e9" maxDispVariation="1")"), 6);
+    const Result pieces = run(beam(R"(newtonIterations="50" continuationPieces="32")", atOnce), 1);
+    std::printf("in pieces: %d Newton iterations\n", pieces.space.newtonIterations);
+    const Result steps = run(beam(R"(newtonIterations="200" continuationPieces="1")", R"(value="6" minForce="-1e9" maxDispVariation="1")"), 6);
     EXPECT_NEAR(pieces.space.deltaA[0], 6, 1e-9);
     EXPECT_NEAR(steps.space.deltaA[0], 6, 1e-9);
+    EXPECT_NEAR(whole.space.deltaA[0], 6, 1e-9);
     EXPECT_GT((pieces.space.deltaE - Eigen::Vector3d(100, 5, 5)).norm(), 30.0);
     EXPECT_LT((pieces.x - steps.x).lpNorm<Eigen::Infinity>(), 1e-7);
+    EXPECT_LT((whole.x - steps.x).lpNorm<Eigen::Infinity>(), 1e-7);
 }

@@ -321,7 +321,7 @@ TEST(Robustness, ConstrainedNewtonNotConverging) {
                                 R"(<ConstraintMonitor filename="constraints.jsonl"/>
         <VTKExporter filename="beam"/>)");
     xml = replaced(xml, R"(<ConstraintSolver name="constraints"/>)",
-                   R"(<ConstraintSolver name="constraints" newtonIterations="1" newtonSubdivisions="0"/>)");
+                   R"(<ConstraintSolver name="constraints" newtonIterations="1" continuationPieces="1"/>)");
     const CommandResult r = runScene(dir, xml, 5);
     const Failure f = expectFailure(r, 1, "ConstraintSolver 'constraints'", "the constrained Newton iterations did not converge at sample 1");
     EXPECT_EQ(readCompleteJsonLines(dir / "out" / "constraints.jsonl"), (std::vector<long>{0}));

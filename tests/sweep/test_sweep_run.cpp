@@ -104,7 +104,7 @@ TEST(SweepRun, AFailingVariantIsARowAndTheSweepGoesOn) {
     // newtonIterations = 1 cannot reach the Newton tolerance: variant 1 fails at its first draw
     // (sample 2; sample 1 is the rest, solved at once).
     const auto dir = writeRunSweep("sweep-failed", R"(    <Parameter name="iterations" path="Beam/constraints.newtonIterations" values="50 1"/>
-    <Parameter name="subdivisions" path="Beam/constraints.newtonSubdivisions" values="0"/>
+    <Parameter name="pieces" path="Beam/constraints.continuationPieces" values="1"/>
     <Workspace samples="10"/>
 )");
     const CommandResult r = runSoro("sweep " + (dir / "sweep.xml").string() + " --output " + (dir / "out").string() + " --no-figures --quiet");
