@@ -2,7 +2,7 @@
 
 #include "constraint/ConstraintSolver.h"
 #include "constraint/PositionEffector.h"
-#include "io/WriteState.h"
+#include "io/OutputFiles.h"
 #include "softbody/MechanicalObject.h"
 #include "solver/SoftBodySolver.h"
 

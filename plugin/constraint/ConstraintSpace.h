@@ -33,6 +33,7 @@ struct ConstraintSpace {
     Eigen::VectorXd deltaA, deltaE, lambda;
     Eigen::VectorXd cableLength;       // mm, measured
     Eigen::VectorXd effectorGoal;      // the goal values of the effector rows (mm)
+    Eigen::VectorXd effectorWeight;    // the weight of each effector row (its PositionEffector's weight)
     std::vector<bool> saturated;       // an actuator held at a force or displacement limit
     int newtonIterations = 0;          // quasi-static: Newton iterations of the coupled problem at this sample
     int solverIterations = 0;          // of the actuation QP (last solve)

@@ -17,6 +17,13 @@ ConstraintStep::ConstraintStep(const ConstraintSolver& component) : component_(c
     space_.actuators = component.getActuators();
     space_.effectors = component.getEffectors();
     effectorRows_ = component.getEffectorRowCount();
+    // The weight of each effector row, for the controllers (PositionEffector weight).
+    space_.effectorWeight.resize(effectorRows_);
+    int row = 0;
+    for (const PositionEffector* e : component.getEffectors()) {
+        space_.effectorWeight.segment(row, e->getRowCount()).setConstant(e->weight.get());
+        row += e->getRowCount();
+    }
 }
 
 Eigen::VectorXd ConstraintStep::calcExternalForce() const {

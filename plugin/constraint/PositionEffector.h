@@ -15,7 +15,10 @@ public:
                                          Check().count({3}).range(0, 1)};
     Attr<std::vector<Vec3>> directions{this, "directions", {Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()}, "",
                                        "The three directions (rows) of each point", Check().count({3})};
-    Attr<double> weight{this, "weight", 1.0, "", "Weight of this effector's rows for controllers", Check().positive()};
+    Attr<double> weight{this, "weight", 1.0, "",
+                        "Weight w of this effector's rows for the observer controllers: their pseudo-inverses solve the "
+                        "least-squares problem with the rows scaled by sqrt(w) (matters when not every row can be met)",
+                        Check().positive()};
 
     void init(Scene& scene) override;
     const ConstraintPoints& getPoints() const { return points_; }

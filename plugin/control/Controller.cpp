@@ -75,7 +75,8 @@ void Controller::addToSystem(SystemBuilder&) {
     firstSample_ = static_cast<long>(std::ceil(startTime.get() / dt - 1e-9));
     // An origin="start" goal's window: the samples first - n ... first - 1 before the first control sample.
     const Goal* g = goal.get();
-    startWindowSamples_ = g && g->isRelativeToStart() ? std::lround(g->startWindow.get() / dt) : 0;
+    goalRelativeToStart_ = g && g->isRelativeToStart();  // origin, parsed once
+    startWindowSamples_ = goalRelativeToStart_ ? std::lround(g->startWindow.get() / dt) : 0;
     // The actuators' limits, as the commands are clamped to them.
     limits_.clear();
     for (const CableBase* a : solver_->getActuators())
@@ -107,7 +108,7 @@ Eigen::VectorXd Controller::calcGoalRows(double time, const ConstraintSpace& spa
             for (const Vec3& d : used) rows[row++] = d.dot(positions.at(point));
     }
     // Offsets from the start: the rows are linear in the positions, so y_d = y_0 + rows(p).
-    if (g->isRelativeToStart()) rows += startRows;
+    if (goalRelativeToStart_) rows += startRows;
     return rows;
 }
 

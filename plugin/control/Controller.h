@@ -136,6 +136,7 @@ private:
     const ConstraintSolver* solver_ = nullptr;
     std::vector<ActuatorLimits> limits_;
     long stride_ = 1, firstSample_ = 0, startWindowSamples_ = 0;
+    bool goalRelativeToStart_ = false;  // the goal's origin="start"
 };
 
 // One sample of a controller's run.

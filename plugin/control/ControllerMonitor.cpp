@@ -2,7 +2,7 @@
 
 #include "constraint/JacobianAnalysis.h"
 #include "constraint/PositionEffector.h"
-#include "io/WriteState.h"
+#include "io/OutputFiles.h"
 
 #include <map>
 #include <stdexcept>

@@ -9,7 +9,10 @@ namespace soro {
 
 std::unique_ptr<ControlLaw> ObserverController::makeLaw() const { return std::make_unique<ObserverLaw>(*this); }
 
-Eigen::VectorXd ObserverLaw::distributeWithinLimits(const ControlContext& context, const Eigen::VectorXd& step,
+ObserverLaw::ObserverLaw(const ObserverController& controller)
+    : controller_(controller), forceMode_(controller.mode.get() == "force"), bounded_(controller.tensionDistribution.get() == "bounded") {}
+
+Eigen::VectorXd ObserverLaw::distributeWithinLimits(const ControlContext& context, const Eigen::MatrixXd& W, const Eigen::VectorXd& step,
                                                     const Eigen::VectorXd& minimumNorm) {
     limited_ = false;
     const int m = context.actuatorCount();
@@ -22,7 +25,6 @@ Eigen::VectorXd ObserverLaw::distributeWithinLimits(const ControlContext& contex
     }
     if (inside) return minimumNorm;  // Eq. 18 as it is
     // min |W dlambda - step|^2 + eps |dlambda|^2 within the limits (ObserverController.h).
-    const Eigen::MatrixXd& W = context.Wea();
     Eigen::MatrixXd H = W.transpose() * W;
     const double eps = 1e-9 * H.trace() / m;
     H.diagonal().array() += eps;
@@ -39,16 +41,23 @@ void ObserverLaw::calcCommands(const ControlContext& context, std::vector<Actuat
     limited_ = false;
     const double mu = controller_.mu.get(), tolerance = controller_.rankTolerance.get();
     // The error e = y_k - y_d, y_k from the measurement or from the model.
-    const Eigen::VectorXd error = controller_.selectOutput(context) - context.goal;
+    Eigen::VectorXd error = controller_.selectOutput(context) - context.goal;
     const int m = context.actuatorCount();
-    if (controller_.mode.get() == "force") {
+    // The effector weights: rows scaled by S = diag(sqrt(w)) (none when all are 1).
+    const Eigen::VectorXd& weights = context.observer.effectorWeight;
+    const bool weighted = weights.size() == error.size() && (weights.array() != 1.0).any();
+    const Eigen::VectorXd S = weighted ? Eigen::VectorXd(weights.cwiseSqrt()) : Eigen::VectorXd();
+    if (weighted) error = S.asDiagonal() * error;
+    if (forceMode_) {
         // Eq. 18: dlambda = -mu W_ea^+ e; lambda_{k+1} = lambda_k + dlambda.
-        Eigen::VectorXd dLambda = -mu * calcPseudoInverse(context.Wea(), tolerance) * error;
-        if (controller_.tensionDistribution.get() == "bounded") dLambda = distributeWithinLimits(context, -mu * error, dLambda);
+        const Eigen::MatrixXd Wea = weighted ? Eigen::MatrixXd(S.asDiagonal() * context.Wea()) : context.Wea();
+        Eigen::VectorXd dLambda = -mu * calcPseudoInverse(Wea, tolerance) * error;
+        if (bounded_) dLambda = distributeWithinLimits(context, Wea, -mu * error, dLambda);
         for (int i = 0; i < m; ++i) commands[i] = {ActuatorCommand::Kind::Force, context.lambda()[i] + dLambda[i]};
     } else {
         // Eq. 23: ddelta_a = -mu J^+ e with J = W_ea W_aa^+ (Eq. 12); delta_a,{k+1} = delta_a,k + ddelta_a.
-        const Eigen::MatrixXd J = analyzeJacobian(context.Wea(), context.Waa(), tolerance).J;
+        Eigen::MatrixXd J = analyzeJacobian(context.Wea(), context.Waa(), tolerance).J;
+        if (weighted) J = S.asDiagonal() * J;
         const Eigen::VectorXd dDelta = -mu * calcPseudoInverse(J, tolerance) * error;
         for (int i = 0; i < m; ++i) commands[i] = {ActuatorCommand::Kind::Displacement, context.deltaA()[i] + dDelta[i]};
     }

@@ -20,6 +20,12 @@
 // (fem::solveBoxQP on W_ea^T W_ea + eps I, eps = 1e-9 trace / m), whenever the minimum-norm
 // increment leaves the limits; it equals Eq. 18 where Eq. 18 stays inside them. A sample where
 // even that cannot give W_ea dlambda = -mu e (residual above 1e-6 |mu e|) is reported saturated.
+//
+// Effector weights (PositionEffector weight w, per row): the law sees the rows of W_ea (and of J)
+// and of e scaled by sqrt(w), S = diag(sqrt(w)): dlambda = -mu (S W_ea)^+ S e, the weighted
+// least-squares increment min |S (W_ea dlambda + mu e)|^2 (of least norm); ddelta_a = -mu (S J)^+ S e.
+// Weights matter only when the rows cannot all be met (rank(W_ea) < e, e.g. fewer cables than
+// effector rows): a heavier effector is then followed more closely. All weights 1: Eq. 18 / 23.
 #include "control/Controller.h"
 
 namespace soro {
@@ -47,16 +53,19 @@ public:
 // The law of one run (no state of its own: it starts from the solver's lambda_k, delta_a,k).
 class ObserverLaw final : public ControlLaw {
 public:
-    explicit ObserverLaw(const ObserverController& controller) : controller_(controller) {}
+    explicit ObserverLaw(const ObserverController& controller);
     void calcCommands(const ControlContext& context, std::vector<ActuatorCommand>& commands) override;
     bool wereCommandsLimited() const override { return limited_; }
 
 private:
     const ObserverController& controller_;
+    bool forceMode_ = true;  // mode, parsed once
+    bool bounded_ = true;    // tensionDistribution, parsed once
     bool limited_ = false;
-    // The bounded increment (ObserverController.h) for the wanted step W_ea dlambda = step, or
-    // minimumNorm when that stays inside the force limits.
-    Eigen::VectorXd distributeWithinLimits(const ControlContext& context, const Eigen::VectorXd& step, const Eigen::VectorXd& minimumNorm);
+    // The bounded increment (ObserverController.h) for the wanted step W dlambda = step (W: W_ea
+    // with its rows weighted), or minimumNorm when that stays inside the force limits.
+    Eigen::VectorXd distributeWithinLimits(const ControlContext& context, const Eigen::MatrixXd& W, const Eigen::VectorXd& step,
+                                           const Eigen::VectorXd& minimumNorm);
 };
 
 }  // namespace soro

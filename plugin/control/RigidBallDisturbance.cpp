@@ -128,6 +128,7 @@ private:
 }  // namespace
 
 void RigidBallDisturbance::init(Scene& scene) {
+    implicit_ = coupling.get() == "implicit";
     effector_ = effector.get();
     if (!effector_) fail(effector, "expected a link to the plant's PositionEffector");
     scene.requireInitialized(*effector.get());

@@ -111,7 +111,7 @@ public:
     Vec3 calcPivot(const Eigen::VectorXd& x) const;
     // J^T f: a force f (mN) on the pivot as a nodal load on the body's DOFs (3n).
     Eigen::VectorXd calcNodalLoad(const Vec3& f) const;
-    bool isImplicit() const { return coupling.get() == "implicit"; }
+    bool isImplicit() const { return implicit_; }  // coupling, parsed at init
     // coupling="implicit": the ball's mass along the vertical at the pivot, for the plant's step.
     fem::PointMass makePointMass() const;
     Vec3 getGravity() const { return gravity_; }
@@ -121,6 +121,7 @@ private:
     const PositionEffector* effector_ = nullptr;
     Vec3 gravity_ = Vec3::Zero();
     const DiscreteState<BallState>* variable_ = nullptr;
+    bool implicit_ = true;
 };
 
 }  // namespace soro

@@ -5,7 +5,6 @@
 #include "io/VTKExporter.h"
 #include "io/WriteState.h"
 #include "softbody/MechanicalObject.h"
-#include "solver/SoftBodySolver.h"
 
 #include <algorithm>
 #include <filesystem>
@@ -13,25 +12,22 @@
 namespace soro {
 
 std::vector<std::string> writeFallbackLastGoodState(const Scene& scene, const SimTK::State& state, const SampleInfo&,
-                                                    const std::string& outputDirectory) {
+                                                    const std::string& outputDirectory, const std::vector<FallbackSoftBody>& softBodies) {
     const std::filesystem::path directory = outputDirectory;
     std::filesystem::create_directories(directory);
     std::vector<std::string> files;
 
     // Soft bodies: one .vtu each, named after the node when there are several.
-    std::vector<const SoftBodySolver*> solvers;
-    for (const Component* c : scene.getComponents())
-        if (auto* s = dynamic_cast<const SoftBodySolver*>(c)) solvers.push_back(s);
-    for (const SoftBodySolver* solver : solvers) {
+    for (const FallbackSoftBody& soft : softBodies) {
         std::string name = "last_good_state";
-        if (solvers.size() > 1) {
-            std::string path = solver->getNode()->getPath().substr(1);
+        if (softBodies.size() > 1) {
+            std::string path = soft.owner->getNode()->getPath().substr(1);
             std::replace(path.begin(), path.end(), '/', '_');
             name += "_" + path;
         }
-        const VtuFormatter formatter(solver->getBody(), solver->getModel().tetrahedra, {"displacement", "velocity"});
+        const VtuFormatter formatter(*soft.body, *soft.tetrahedra, {"displacement", "velocity"});
         const std::filesystem::path file = directory / (name + ".vtu");
-        writeFileAtomically(*solver, file, formatter.format(state));
+        writeFileAtomically(*soft.owner, file, formatter.format(state));
         files.push_back(file.string());
     }
 

@@ -8,8 +8,12 @@
 //     bodies, last_good_state_<node path>.vtu each (the path's '/' as '_');
 //   the rigid bodies of the scene (every StateReporter), if any: last_good_state.csv, the
 //     WriteState rigid-body format (header and one row).
+// The soft bodies are handed in by the caller (solver/Simulation: the bodies of the soft-body
+// solvers, with their tetrahedra), so that io/ does not depend on solver/.
 // Files are written through a temporary file and a rename. Returns their paths (none when the
 // scene has neither); throws std::runtime_error when a file cannot be written.
+#include "fem/ForceField.h"
+
 #include <string>
 #include <vector>
 
@@ -19,10 +23,20 @@ class State;
 
 namespace soro {
 
+class Component;
+class MechanicalObject;
 class Scene;
 struct SampleInfo;
 
+// A soft body to write: its node positions and velocities, its tetrahedra, the component that
+// owns it (named in errors, its node's path in the file name).
+struct FallbackSoftBody {
+    const Component* owner = nullptr;
+    const MechanicalObject* body = nullptr;
+    const std::vector<fem::Tet>* tetrahedra = nullptr;
+};
+
 std::vector<std::string> writeFallbackLastGoodState(const Scene& scene, const SimTK::State& state, const SampleInfo& sample,
-                                                    const std::string& outputDirectory);
+                                                    const std::string& outputDirectory, const std::vector<FallbackSoftBody>& softBodies);
 
 }  // namespace soro

@@ -21,6 +21,7 @@
 // same format (header included) to `<stem>_last_good<ext>` beside the file (state.csv:
 // state_last_good.csv); with at="end", to the file itself, as its last sample.
 #include "core/Component.h"
+#include "io/OutputFiles.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -49,14 +50,8 @@ private:
     const MechanicalObject* softBody_ = nullptr;
 };
 
-// Helpers shared by the output components of io/ (WriteState, VTKExporter).
-
-// `filename` made relative to the run's output directory (unless absolute); creates its parent
-// directories.
-std::filesystem::path resolveOutputPath(const RunContext& context, const std::string& filename);
-
-// Appends `separator` (unless '\0') and v with 17 significant digits ("%.17g").
-void appendNumber(std::string& text, double v, char separator = ',');
+// Helpers shared by the output components of io/ (WriteState, VTKExporter); resolveOutputPath
+// and appendNumber, OutputFile and writeFileAtomically are in io/OutputFiles.h.
 
 // The rigid-body format (above) of `reporters` (StateReporter components, in column order): the
 // header line, with the energy columns when `energy`, and the values of one sample (State
@@ -69,25 +64,6 @@ void collectStateReporters(const Node& node, std::vector<const Component*>& out)
 // Appends one CSV row: the numbers with 17 significant digits, comma separated, and a newline.
 void appendCsvRow(std::string& text, const double* values, size_t count);
 
-// An output file written in whole blocks: write() writes the text in one call and flushes it, so a
-// reader (or a run that stops) never sees a cut row. Errors throw std::runtime_error naming `owner`.
-class OutputFile {
-public:
-    OutputFile(const Component& owner, const std::filesystem::path& path);
-    ~OutputFile();
-    OutputFile(const OutputFile&) = delete;
-    OutputFile& operator=(const OutputFile&) = delete;
-    void write(const std::string& text);
-    void close();  // idempotent; throws when closing fails
 
-private:
-    const Component& owner_;
-    std::filesystem::path path_;
-    std::FILE* file_ = nullptr;
-};
-
-// Writes `text` to `path` through "<path>.tmp" and a rename, so `path` always holds either the
-// previous complete content or the new one.
-void writeFileAtomically(const Component& owner, const std::filesystem::path& path, const std::string& text);
 
 }  // namespace soro

@@ -2,6 +2,7 @@
 
 #include "io/LastGoodState.h"
 #include "solver/MultibodyIntegrator.h"
+#include "solver/SoftBodySolver.h"
 
 #include <algorithm>
 #include <chrono>
@@ -92,7 +93,11 @@ std::string Simulation::writeLastGoodState(const RunOptions& options) {
     }
     if (files.empty()) {
         try {
-            files = writeFallbackLastGoodState(scene_, lastGood_, last, options.outputDirectory);
+            // The bodies of the soft-body solvers, with their tetrahedra.
+            std::vector<FallbackSoftBody> softBodies;
+            for (const Component* c : scene_.getComponents())
+                if (auto* s = dynamic_cast<const SoftBodySolver*>(c)) softBodies.push_back({s, &s->getBody(), &s->getModel().tetrahedra});
+            files = writeFallbackLastGoodState(scene_, lastGood_, last, options.outputDirectory, softBodies);
         } catch (const std::exception& e) {
             problems += std::string("; ") + e.what();
         }

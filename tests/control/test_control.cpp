@@ -235,3 +235,51 @@ TEST(ObserverControl, BadModeMessageListsTheChoices) {
         EXPECT_NE(what.find("displacement"), std::string::npos) << what;
     }
 }
+
+// ---- Effector weights (PositionEffector weight: weighted least squares) ----
+
+namespace {
+
+// The control beam with two cables (north, east: m = 2) and a second effector at mid-span, both
+// effectors on their y and z rows: 4 rows that two tensions cannot all meet, with goals pulling the
+// tip up and the middle down; `tipWeight` on the tip effector.
+std::string twoEffectorBeam(const std::string& tipWeight) {
+    std::string xml = controlBeam({{"north", 5, 9}, {"east", 9, 5}}, controller(0.5), kTwoSided, "100 6 6.5");
+    const std::string tip = R"(<PositionEffector name="tip" )";
+    xml.replace(xml.find(tip), tip.size(), tip + "useDirections=\"0 1 1\" weight=\"" + tipWeight + "\" ");
+    const std::string end = "    </Node>\n</Node>";
+    xml.replace(xml.rfind(end), end.size(), R"(        <Node name="Mid">
+            <MechanicalObject name="points" position="50 5 5"/>
+            <PositionEffector name="mid" useDirections="0 1 1" effectorGoal="50 4.5 4.25"/>
+            <BarycentricMapping/>
+        </Node>
+)" + end);
+    return xml;
+}
+
+// |delta_e - goal| of the tip rows (0-1) and of the mid-span rows (2-3) at the last sample, mm.
+std::pair<double, double> effectorErrors(const ControlRun& run) {
+    const ConstraintSpace& s = run.space();
+    const Eigen::VectorXd e = s.deltaE - s.effectorGoal;
+    return {e.head<2>().norm(), e.tail<2>().norm()};
+}
+
+}  // namespace
+
+TEST(ObserverControl, AWeightedEffectorDominatesTheLeastSquaresSolution) {
+    const ControlRun equal(twoEffectorBeam("1"), 40), weighted(twoEffectorBeam("100"), 40);
+    ASSERT_EQ(weighted.space().effectorWeight.size(), 4);
+    EXPECT_EQ(weighted.space().effectorWeight[0], 100.0);
+    EXPECT_EQ(weighted.space().effectorWeight[2], 1.0);
+    const auto [tipEqual, midEqual] = effectorErrors(equal);
+    const auto [tipWeighted, midWeighted] = effectorErrors(weighted);
+    std::printf("weights 1/1: tip error %.4g mm, mid %.4g mm; 100/1: tip %.4g mm, mid %.4g mm\n", tipEqual, midEqual, tipWeighted,
+                midWeighted);
+    // The heavier tip is followed more closely, at the expense of the middle.
+    EXPECT_LT(tipWeighted, 0.2 * tipEqual);
+    EXPECT_GT(midWeighted, midEqual);
+    // The fixed point of the weighted law is the weighted least-squares one: W_ea^T S^2 e = 0.
+    const ConstraintSpace& s = weighted.space();
+    const Eigen::VectorXd e = s.deltaE - s.effectorGoal;
+    EXPECT_LT((s.Wea.transpose() * s.effectorWeight.asDiagonal() * e).norm(), 1e-3 * (s.Wea.transpose() * e).norm());
+}
