@@ -15,8 +15,9 @@
 // `tolerance`, so each sample ends at the exact nonlinear equilibrium; their W includes the
 // cables' geometric stiffness (lambda d2L/dx2, by Woodbury). The corotational tangent leaves out
 // the derivative of the rotations, so Newton converges linearly at large rotations and can
-// overshoot: a correction larger than the previous one is halved, and a sample where Newton still
-// does not converge is solved again in pieces (newtonSubdivisions); newtonRefactorEvery = k > 1
+// overshoot: a line search on the residual norm of the coupled problem shortens the step, and a
+// sample where Newton still does not converge is walked in pieces of adaptive size
+// (continuationPieces, CoupledNewton.h); newtonRefactorEvery = k > 1
 // refactors the tangent every k iterations only (modified Newton). Dynamic bodies take one linearized
 // implicit step (as SOFA does) and their W excludes it, as SoftRobots' does; sub-stepped ones
 // (EulerImplicitSolver substeps > 1) repeat 1-5 on every substep with the sample's commands. lambda is kept in the
@@ -34,6 +35,11 @@
 // when rate x change would reach 0.8 x the tolerance (the change allowed at most doubling from one
 // factor to the next). Measured against the exact W_ea (checkCompliance) in docs/constraints.md.
 // Actuators and effectors are found in this node and the nodes below it.
+// The run (ConstraintSolver.cpp) orchestrates three pieces: ConstraintStep.h (rows, W and the
+// actuation bound to this solver's cables and effectors; the equations in fem/Compliance.h and
+// fem/Actuation.h), CoupledNewton.h (the quasi-static sample) and FactorReuse.h (the dynamic sample
+// with one linearized step, exact or on a held factor); sub-stepped dynamic bodies are solved in
+// ConstraintSolver.cpp itself.
 #include "constraint/ConstraintSpace.h"
 #include "core/Component.h"
 #include "core/Sample.h"
@@ -64,11 +70,12 @@ public:
                                   "every one, full Newton); in between, the held factor (modified Newton: cheaper iterations; W "
                                   "then uses the tangent of the sample's first iteration)",
                                   Check().atLeast(1)};
-    Attr<int> newtonSubdivisions{this, "newtonSubdivisions", 4, "",
-                                 "Quasi-static bodies: when Newton does not converge on a sample's commands, solve the sample again "
-                                 "in 2, 4, ... 2^this pieces, the commands interpolated from the start of the sample (continuation; "
-                                 "the same equilibrium); 0: fail at once",
-                                 Check().range(0, 10)};
+    Attr<int> continuationPieces{this, "continuationPieces", 32, "",
+                                 "Quasi-static bodies: when Newton does not converge on a sample's commands, walk the commands "
+                                 "from the start of the sample to them in pieces (adaptive continuation: a piece that fails is "
+                                 "retried at half its size from the last converged one, the piece after a converged one is twice as "
+                                 "large; the same equilibrium), up to this many pieces tried, converged or not; 1: fail at once",
+                                 Check().range(1, 4096)};
     Attr<int> refactorEvery{this, "refactorEvery", 1, "",
                             "Dynamic bodies: factor the operator A at most every this many samples (1: every sample, exact); "
                             "in between the free motion and W use the last factor",
@@ -105,6 +112,9 @@ public:
     // Rows of delta_e: the effectors' rows (3 per point, or their used directions) in order.
     int getEffectorRowCount() const;
     const SoftBodySolver& getSolver() const { return *solver_; }
+    // heldCompliance, parsed at init.
+    enum class HeldCompliance { Auto, Points, Solve };
+    HeldCompliance getHeldCompliance() const { return heldCompliance_; }
     const ConstraintState& getState(const SimTK::State& state) const;
     ConstraintState& updState(SimTK::State& state) const;
 
@@ -114,6 +124,7 @@ private:
     std::vector<const PositionEffector*> effectors_;
     std::vector<const MechanicalObject*> mappedPoints_;  // point sets to keep up to date in the State
     const DiscreteState<ConstraintState>* variable_ = nullptr;
+    HeldCompliance heldCompliance_ = HeldCompliance::Auto;
 };
 
 // The per-run side: computes and holds the ConstraintSpace; controllers set commands on it.
