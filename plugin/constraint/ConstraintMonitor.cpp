@@ -72,6 +72,11 @@ public:
         line["W_aa"] = toJson(space.Waa);
         line["J"] = toJson(report.J);
         line["singular_values_W_ea"] = toJson(report.Wea.singularValues);
+        // Quasi-static, stabilityCheck="every": the equilibrium's stability (fem/Stability.h).
+        if (space.stability >= 0) {
+            line["stable"] = space.stability == 1;
+            line["unstable_directions"] = space.unstableDirections;
+        }
         // One line, written whole and flushed.
         file_.write(line.dump() + "\n");
     }

@@ -11,7 +11,10 @@
 #include "solver/EulerImplicitSolver.h"
 #include "solver/SoftBodySolver.h"
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <ostream>
@@ -43,6 +46,12 @@ void ConstraintSolver::init(Scene& scene) {
     heldCompliance_ = heldCompliance.get() == "points" ? HeldCompliance::Points
                       : heldCompliance.get() == "solve" ? HeldCompliance::Solve
                                                         : HeldCompliance::Auto;
+    stabilityCheck_ = stabilityCheck.get() == "every" ? StabilityCheck::Every
+                      : stabilityCheck.get() == "none"  ? StabilityCheck::None
+                                                        : StabilityCheck::End;
+    if (stabilityCheck.isSet() && dynamic_cast<const EulerImplicitSolver*>(solver_))
+        fail(stabilityCheck, "checks quasi-static equilibria: has no effect with " + solver_->describe() +
+                                 " (a dynamic simulation shows an unstable state by leaving it)");
     if (refactorEvery.get() == 1) {
         if (refactorDisplacement.get() > 0) fail(refactorDisplacement, "has no effect unless refactorEvery > 1");
         if (checkCompliance.get()) fail(checkCompliance, "has no effect unless refactorEvery > 1");
@@ -167,6 +176,8 @@ public:
             // Quasi-static: Newton on the coupled problem f_ext + f(x) + H(x)^T lambda = 0 with the
             // actuator conditions (CoupledNewton.h).
             CoupledNewton(step_, *quasiStatic_).solveWithContinuation(x, lambda, constraints.deltaA, sample);
+            space.stability = -1;
+            if (component_.getStabilityCheck() == ConstraintSolver::StabilityCheck::Every) checkStability(x, lambda);
         } else if (reuse_) {
             // Dynamic, one linearized implicit step on a factor that may be held (FactorReuse.h).
             lambda = reuse_->solveSample(x, v, lambdaPrev, constraints.deltaA, checkMs);
@@ -197,7 +208,58 @@ public:
         space.timing.total = msSince(start) - checkMs;
     }
 
+    // stabilityCheck="end": the equilibrium of the last sample, reported on stderr.
+    void finish(const SampleInfo& lastSample, const SimTK::State& state) override {
+        if (!quasiStatic_ || lastSample.index == 0 || component_.getStabilityCheck() != ConstraintSolver::StabilityCheck::End) return;
+        const Eigen::VectorXd& x = component_.getSolver().getBody().getState(state).x;
+        const fem::StabilityReport report = checkStability(x, component_.getState(state).lambda);
+        if (quiet_) return;
+        if (report.stable)
+            std::fprintf(stderr, "%s: the equilibrium at sample %ld (t = %g s) is stable\n", component_.describe().c_str(), lastSample.index,
+                         lastSample.time);
+        else
+            std::fprintf(stderr,
+                         "%s: warning: the equilibrium at sample %ld (t = %g s) is %s: the tangent on the motions that keep the held "
+                         "cables' lengths has %d negative eigenvalue(s) (%s); a dynamic simulation would not stay there (docs/solvers.md)\n",
+                         component_.describe().c_str(), lastSample.index, lastSample.time, report.singular ? "not decided (neutral)" : "UNSTABLE",
+                         report.unstableDirections, report.singular ? "a zero eigenvalue to round-off" : "buckling, snapping through");
+    }
+    void setQuiet(bool quiet) { quiet_ = quiet; }
+
 private:
+    // Whether the equilibrium (x, lambda) is stable: the held cables are those with a displacement
+    // target and a tension inside its bounds (their length is held); every taut or pushing cable
+    // adds its geometric stiffness lambda d2L/dx2 = J^T G J, G = V diag(g) V^T, as U = J^T V, d = g.
+    // Into the space's stability fields.
+    fem::StabilityReport checkStability(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda) {
+        const auto& actuators = component_.getActuators();
+        const Eigen::MatrixXd rows = step_.calcActuatorRows(x);
+        std::vector<Eigen::Index> held;
+        for (size_t i = 0; i < actuators.size(); ++i) {
+            const Eigen::Index k = static_cast<Eigen::Index>(i);
+            if (step_.updCommands()[i].kind == ActuatorCommand::Kind::Displacement && lambda[k] > actuators[i]->minForce.get() &&
+                lambda[k] < actuators[i]->maxForce.get())
+                held.push_back(k);
+        }
+        Eigen::MatrixXd H(static_cast<Eigen::Index>(held.size()), x.size());
+        for (size_t r = 0; r < held.size(); ++r) H.row(static_cast<Eigen::Index>(r)) = rows.row(held[r]);
+        Eigen::MatrixXd U;
+        Eigen::VectorXd d;
+        if (!actuators.empty()) {
+            Eigen::MatrixXd J, G;
+            step_.calcGeometricStiffness(x, lambda, J, G);
+            const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(0.5 * (G + G.transpose()));
+            U = J.transpose() * eigen.eigenvectors();
+            d = eigen.eigenvalues();
+        }
+        const fem::StabilityReport report = quasiStatic_->calcStability(x, H, U, d);
+        ConstraintSpace& space = step_.updSpace();
+        space.stability = report.stable ? 1 : 0;
+        space.unstableDirections = report.unstableDirections;
+        return report;
+    }
+    bool quiet_ = false;
+
     // Dynamic: per substep (one unless the solver sub-steps), an implicit step with the current
     // tensions held, W with that step's A, the actuation, the correction in A (Eq. 9), so the
     // tensions act on every substep; the commands and the rate limit (from delta_a,k) are the
@@ -237,8 +299,10 @@ private:
 
 }  // namespace
 
-std::unique_ptr<SampleTask> ConstraintSolver::makeSampleTask(const RunContext&) const {
-    return std::make_unique<Task>(*this, getNode()->getDt());
+std::unique_ptr<SampleTask> ConstraintSolver::makeSampleTask(const RunContext& context) const {
+    auto task = std::make_unique<Task>(*this, getNode()->getDt());
+    task->setQuiet(context.quiet);
+    return task;
 }
 
 }  // namespace soro

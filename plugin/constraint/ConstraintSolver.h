@@ -102,6 +102,13 @@ public:
                                "not counted in the timings) and report the relative difference (ConstraintSpace::complianceError)"};
     Attr<double> tolerance{this, "tolerance", 1e-8, "mm", "Quasi-static bodies: converged when a Newton correction moves no node more than this",
                            Check().positive()};
+    Attr<std::string> stabilityCheck{this, "stabilityCheck", "end", "",
+                                     "Quasi-static bodies: check that the equilibrium reached is stable (the body's tangent with the "
+                                     "cables' geometric stiffness positive definite on the motions that keep the held cables' lengths; "
+                                     "an unstable one is where a dynamic simulation would not stay): at the run's last sample (end: "
+                                     "reported on stderr), at every sample (every: ConstraintSpace and the monitor's output; one "
+                                     "factorization more per sample), or none",
+                                     Check().oneOf({"end", "every", "none"})};
 
     void init(Scene& scene) override;
     void addToSystem(SystemBuilder& builder) override;
@@ -115,6 +122,8 @@ public:
     // heldCompliance, parsed at init.
     enum class HeldCompliance { Auto, Points, Solve };
     HeldCompliance getHeldCompliance() const { return heldCompliance_; }
+    enum class StabilityCheck { End, Every, None };
+    StabilityCheck getStabilityCheck() const { return stabilityCheck_; }
     const ConstraintState& getState(const SimTK::State& state) const;
     ConstraintState& updState(SimTK::State& state) const;
 
@@ -125,6 +134,7 @@ private:
     std::vector<const MechanicalObject*> mappedPoints_;  // point sets to keep up to date in the State
     const DiscreteState<ConstraintState>* variable_ = nullptr;
     HeldCompliance heldCompliance_ = HeldCompliance::Auto;
+    StabilityCheck stabilityCheck_ = StabilityCheck::End;
 };
 
 // The per-run side: computes and holds the ConstraintSpace; controllers set commands on it.

@@ -48,6 +48,11 @@ struct ConstraintSpace {
     // checkCompliance: ||W_ea - W_ea,exact||_F / ||W_ea,exact||_F at this sample (NaN if not checked)
     double complianceError = std::numeric_limits<double>::quiet_NaN();
     double solverResidual = 0;         // its KKT residual (mm)
+    // Quasi-static bodies (ConstraintSolver stabilityCheck): whether the equilibrium at this sample
+    // is stable, -1 not checked, 0 unstable (or neutral), 1 stable; the directions along which it is
+    // unstable (fem/Stability.h).
+    int stability = -1;
+    int unstableDirections = 0;
 };
 
 }  // namespace soro

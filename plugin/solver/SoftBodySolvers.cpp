@@ -43,6 +43,16 @@ public:
         model.zeroFixed(r);
     }
     bool hasPotential() const override { return newton_.getModel().hasPotential(); }
+    fem::StabilityReport calcStability(const Eigen::VectorXd& x, const Eigen::MatrixXd& held, const Eigen::MatrixXd& U,
+                                       const Eigen::VectorXd& d) override {
+        fem::SparseAssembler K = newton_.updMatrix();  // a copy: the pattern shared, the values its own
+        try {
+            newton_.getModel().assembleNewtonStiffness(x, K);
+        } catch (const std::exception& e) {
+            throw std::runtime_error(solver_.describe() + ": the stability check: " + e.what());
+        }
+        return fem::calcConstrainedStability(K, held, U, d);
+    }
 
 private:
     static fem::NewtonSettings settingsOf(const StaticSolver& s) {

@@ -9,6 +9,7 @@
 // A stepper is a per-run workspace (sparse pattern, CHOLMOD analysis and factor).
 #include "fem/CholmodSolver.h"
 #include "fem/ImplicitEuler.h"
+#include "fem/Stability.h"
 
 #include <Eigen/Core>
 
@@ -49,6 +50,12 @@ public:
     // Whether f_int is the gradient of an energy (fem::SoftBodyModel::hasPotential), so that a
     // line search may use the energy; otherwise the residual norm.
     virtual bool hasPotential() const = 0;
+    // Whether the equilibrium x is stable with the constraint rows `held` (m x 3n: cables whose
+    // length is held) and the low-rank term U diag(d) U^T (the cables' geometric stiffness) added
+    // to the body's tangent (fem/Stability.h; the tangent of the Newton iterations,
+    // fem::SoftBodyModel::assembleNewtonStiffness).
+    virtual fem::StabilityReport calcStability(const Eigen::VectorXd& x, const Eigen::MatrixXd& held, const Eigen::MatrixXd& U,
+                                               const Eigen::VectorXd& d) = 0;
     QuasiStaticStepper* asQuasiStatic() override { return this; }
     DynamicStepper* asDynamic() override { return nullptr; }
 };
