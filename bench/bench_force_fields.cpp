@@ -1,4 +1,5 @@
-// Benchmarks of the nonlinear tetrahedral force fields (corotational Polar and Large, NeoHookean;
+// Benchmarks of the nonlinear tetrahedral force fields (corotational Polar and Large in the Energy
+// formulation, CorotationalPolarSofa and CorotationalLargeSofa in the Sofa formulation, NeoHookean;
 // linear for reference) on box meshes of about 1k, 5k and 20k nodes and on the Diamond mesh:
 //   Force/<model>/<mesh>            f(x) at a deformed state
 //   ElementStiffness/<model>/<mesh> K(x), 12x12 blocks handed to a sink that only reads them
@@ -48,15 +49,18 @@ public:
     double sum = 0;
 };
 
-const char* const kModels[] = {"Linear", "CorotationalPolar", "CorotationalLarge", "NeoHookean"};
+const char* const kModels[] = {"Linear",           "CorotationalPolar",     "CorotationalPolarSofa",
+                               "CorotationalLarge", "CorotationalLargeSofa", "NeoHookean"};
 
 std::shared_ptr<TetForceField> makeModel(const std::string& name, const TetElements& el) {
     const std::vector<Lame> lame = lameFromYoungPoisson(kYoungModulus, kPoissonRatio, el.getNumElements());
     using Co = CorotationalTetrahedronFEM;
     using Hy = HyperelasticTetrahedronFEM;
     if (name == "Linear") return std::make_shared<LinearTetrahedronFEM>(el, lame);
-    if (name == "CorotationalPolar") return std::make_shared<Co>(el, lame, Co::Method::Polar);
-    if (name == "CorotationalLarge") return std::make_shared<Co>(el, lame, Co::Method::Large);
+    if (name == "CorotationalPolar") return std::make_shared<Co>(el, lame, Co::Method::Polar, Co::Formulation::Energy);
+    if (name == "CorotationalLarge") return std::make_shared<Co>(el, lame, Co::Method::Large, Co::Formulation::Energy);
+    if (name == "CorotationalPolarSofa") return std::make_shared<Co>(el, lame, Co::Method::Polar, Co::Formulation::Sofa);
+    if (name == "CorotationalLargeSofa") return std::make_shared<Co>(el, lame, Co::Method::Large, Co::Formulation::Sofa);
     return std::make_shared<Hy>(el, lame, Hy::Material::NeoHookean);
 }
 

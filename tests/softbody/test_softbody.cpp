@@ -4,7 +4,9 @@
 
 #include "fem/CholmodSolver.h"
 #include <Eigen/Dense>
+#include "fem/CorotationalTetrahedronFEM.h"
 #include "fem/LinearTetrahedronFEM.h"
+#include "softbody/TetrahedronFEMForceField.h"
 #include "softbody/BoundaryConditions.h"
 #include "softbody/MechanicalObject.h"
 #include "solver/Simulation.h"
@@ -94,6 +96,32 @@ TEST(SoftBody, LinearStaticCantileverMatchesADirectSolve) {
     Eigen::VectorXd displacement = x - rest;
     EXPECT_GT(u.cwiseAbs().maxCoeff(), 1e-3);
     EXPECT_LT((displacement - u).cwiseAbs().maxCoeff(), 1e-9 * u.cwiseAbs().maxCoeff());
+}
+
+TEST(SoftBody, TetrahedronFEMFormulationSelectsTheCorotationalModel) {
+    // formulation: default sofa (SOFA's force, no potential for large), energy on request
+    using Co = fem::CorotationalTetrahedronFEM;
+    auto mesh = beamMesh(2, 1, 1);
+    const std::pair<std::string, std::pair<Co::Formulation, bool>> cases[] = {
+        {R"(method="large")", {Co::Formulation::Sofa, false}},
+        {R"(method="polar")", {Co::Formulation::Sofa, true}},
+        {R"(method="large" formulation="energy")", {Co::Formulation::Energy, true}},
+        {R"(method="polar" formulation="energy")", {Co::Formulation::Energy, true}},
+    };
+    for (const auto& [attributes, expected] : cases) {
+        SCOPED_TRACE(attributes);
+        auto scene = Scene::loadText(cantileverScene(mesh.string(),
+                                                     "<TetrahedronFEMForceField name=\"fem\" " + attributes +
+                                                         R"( youngModulus="150" poissonRatio="0.45"/>)",
+                                                     "<EulerImplicitSolver/>"),
+                                     "formulation.xml");
+        auto* fem = dynamic_cast<TetrahedronFEMForceField*>(scene->findComponent("Beam/fem"));
+        ASSERT_NE(fem, nullptr);
+        auto* co = dynamic_cast<const Co*>(&fem->getForceField());
+        ASSERT_NE(co, nullptr);
+        EXPECT_EQ(co->getFormulation(), expected.first);
+        EXPECT_EQ(co->hasPotential(), expected.second);
+    }
 }
 
 TEST(SoftBody, CopiedStateRestoresTheSoftBody) {

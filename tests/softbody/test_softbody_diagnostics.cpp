@@ -56,6 +56,20 @@ TEST(SoftBodyDiagnostics, PoissonRatioOneHalf) {
                      "TetrahedronFEMForceField 'fem': attribute 'poissonRatio': expected a value < 0.5, got 0.5");
 }
 
+TEST(SoftBodyDiagnostics, FormulationWithSmallMethod) {
+    std::string fem = R"(        <TetrahedronFEMForceField name="fem" method="small" formulation="energy" youngModulus="150"/>)";
+    expectSceneError(softScene({fem}), 6, col(fem, "formulation"),
+                     "TetrahedronFEMForceField 'fem': attribute 'formulation': method=\"small\" has no corotational "
+                     "formulation: remove formulation=\"energy\" or use method=\"large\" or \"polar\"");
+}
+
+TEST(SoftBodyDiagnostics, FormulationMisspelled) {
+    std::string fem = R"(        <TetrahedronFEMForceField name="fem" formulation="energie" youngModulus="150"/>)";
+    expectSceneError(softScene({fem}), 6, col(fem, "formulation"),
+                     "TetrahedronFEMForceField 'fem': attribute 'formulation': expected one of sofa, energy, got 'energie' "
+                     "(did you mean 'energy'?)");
+}
+
 TEST(SoftBodyDiagnostics, YoungModulusMissing) {
     std::string fem = R"(        <TetrahedronFEMForceField name="fem" poissonRatio="0.45"/>)";
     expectSceneError(softScene({fem}), 6, col(fem, "<TetrahedronFEMForceField"),
