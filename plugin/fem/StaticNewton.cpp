@@ -73,6 +73,7 @@ NewtonReport StaticNewton::solve(Eigen::VectorXd& x, const Eigen::VectorXd& exte
 NewtonReport StaticNewton::solveFrom(Eigen::VectorXd& x, const Eigen::VectorXd& externalForce, NewtonReport& report) {
     Eigen::VectorXd current = x;
     const int steps = settings_.loadSteps;
+    const bool potential = model_.hasPotential();
     for (int step = 1; step <= steps; ++step) {
         Eigen::VectorXd fext = externalForce * (static_cast<double>(step) / steps);
         model_.zeroFixed(fext);
@@ -115,9 +116,11 @@ NewtonReport StaticNewton::solveFrom(Eigen::VectorXd& x, const Eigen::VectorXd& 
                 converged = std::isfinite(r_.norm());
                 break;
             }
-            // Backtracking on the total potential.
+            // Backtracking on the total potential. Where the forces have no potential
+            // (SoftBodyModel::hasPotential() false: SOFA's corotational "large") Pi is no merit
+            // function and the step is taken in full, as SOFA does.
             double alpha = 1.0;
-            if (settings_.lineSearch) {
+            if (settings_.lineSearch && potential) {
                 const double pi0 = calcPotential(current, fext);
                 const double slope = r_.dot(dx_);
                 for (int halving = 0; halving < 10; ++halving) {

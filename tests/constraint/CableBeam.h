@@ -20,8 +20,17 @@ struct BeamCable {
     std::string node, name, points, pullPoint, attributes;
 };
 
+// The TetrahedronFEMForceField attributes for `method`: "small", "large", "polar" (the default
+// formulation, sofa) or "large/energy", "polar/energy" (formulation="energy": the exact tangent,
+// for tests that need the stiffness to be the derivative of the force).
+inline std::string femMethodAttributes(const std::string& method) {
+    const size_t slash = method.find('/');
+    if (slash == std::string::npos) return "method=\"" + method + "\"";
+    return "method=\"" + method.substr(0, slash) + "\" formulation=\"" + method.substr(slash + 1) + "\"";
+}
+
 // The beam with any cables; `extra` is inserted into the Beam node after the ConstraintSolver
-// (e.g. a JacobianAnalysis).
+// (e.g. a JacobianAnalysis). `method` as femMethodAttributes.
 inline std::string cableBeamScene(const std::string& method, const std::vector<BeamCable>& cables,
                                   const std::string& solver = "<StaticSolver/>", const std::string& extra = "") {
     // Every test runs in its own process (ctest -j), several may write the mesh at once: each
@@ -40,7 +49,7 @@ inline std::string cableBeamScene(const std::string& method, const std::vector<B
         <MeshLoader name="loader" filename=")" + mesh.string() + R"("/>
         <MeshTopology name="topology" src="@loader"/>
         <MechanicalObject name="dofs" src="@loader"/>
-        <TetrahedronFEMForceField method=")" + method + R"(" youngModulus="150" poissonRatio="0.45"/>
+        <TetrahedronFEMForceField )" + femMethodAttributes(method) + R"( youngModulus="150" poissonRatio="0.45"/>
         <UniformMass totalMass="0.01"/>
         <BoxROI name="clamp" box="-1 -1 -1 0.001 11 11"/>
         <FixedConstraint indices="@clamp.indices"/>

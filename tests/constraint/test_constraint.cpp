@@ -123,9 +123,11 @@ TEST(Constraint, Eq7And8PredictOneSample) {
     // quasi-static sample ends at the new exact equilibrium) and compare the measured change of
     // delta_e and delta_a with W_ea dlambda and W_aa dlambda, W from the sample before (Eq. 7-8).
     // The discrete-time model's error must vanish to first order: halving dlambda halves it.
+    // Formulation energy: W = H K^-1 H^T predicts to first order only with K the derivative of the
+    // force (with SOFA's R K0 R^T the error stays ~15%: it leaves out the rotation terms).
     std::vector<double> errorsE, errorsA;
     for (double step : {2.0, 1.0, 0.5, 0.25}) {
-        auto scene = Scene::loadText(cableBeam("large", force(10), force(10)), "eq7.xml");
+        auto scene = Scene::loadText(cableBeam("large/energy", force(10), force(10)), "eq7.xml");
         Simulation simulation(*scene);
         auto* solver = scene->findComponent("Beam/constraints");
         ConstraintSpace before, after;
@@ -210,10 +212,11 @@ TEST(Constraint, ContinuationSolvesAPullThatOneNewtonSolveCannot) {
     // shortened 6 mm at once: the tip moves by about 33 mm and twists. In one piece an iterate
     // makes W_aa indefinite (the approximate tangent overshooting into a buckled state); with
     // newtonSubdivisions the sample is solved again in pieces, and reaches the equilibrium of six
-    // samples of 1 mm each (quasi-static elasticity has no path dependence).
+    // samples of 1 mm each (quasi-static elasticity has no path dependence). Formulation energy:
+    // the overshoot into an indefinite W_aa needs the exact tangent (SOFA's R K0 R^T is PSD).
     auto beam = [](const std::string& solverAttributes, const std::string& northAttributes) {
         const std::string twoSided = R"(value="0" minForce="-1e9")";
-        std::string s = cableBeamScene("large", {{"North", "north", "50 5 9  99 5 9", "-10 5 9", northAttributes},
+        std::string s = cableBeamScene("large/energy", {{"North", "north", "50 5 9  99 5 9", "-10 5 9", northAttributes},
                                                  {"East", "east", "50 9 5  99 9 5", "-10 9 5", twoSided},
                                                  {"Bottom", "bottom", "50 5 1  99 5 1", "-10 5 1", twoSided}});
         s.replace(s.find(R"(<ConstraintSolver name="constraints"/>)"), 38,

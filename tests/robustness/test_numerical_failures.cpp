@@ -205,7 +205,7 @@ const size_t kBeamNodes = 20;
 std::string outputBeam(const fs::path& dir, const std::string& method, const std::string& tipLoad, const std::string& solver,
                        const std::string& outputs) {
     std::string xml = beamScene(writeBeamMesh(dir), outputs);
-    xml = replaced(xml, R"(method="large")", "method=\"" + method + "\"");
+    xml = replaced(xml, R"(method="large")", femMethodAttributes(method));  // "large/energy" too
     xml = replaced(xml, R"(totalForce="0 0 -1")", tipLoad);
     return replaced(xml, "<EulerImplicitSolver/>", solver);
 }
@@ -377,9 +377,10 @@ TEST(Robustness, SingularSystemMatrix) {
 
 TEST(Robustness, IndefiniteSystemMatrix) {
     // The corotational beam under a tip load it cannot carry: at its second sample the exact
-    // tangent of the large rotations makes the implicit Euler matrix indefinite.
+    // tangent of the large rotations makes the implicit Euler matrix indefinite. Formulation
+    // energy: SOFA's tangent R K0 R^T (the default) is positive semi-definite at every state.
     const fs::path dir = freshDirectory("robustness-indefinite");
-    const CommandResult r = runScene(dir, outputBeam(dir, "large", R"(totalForce="0 0 -1e4")", R"(<EulerImplicitSolver name="solver"/>)", kBeamOutputs), 10);
+    const CommandResult r = runScene(dir, outputBeam(dir, "large/energy", R"(totalForce="0 0 -1e4")", R"(<EulerImplicitSolver name="solver"/>)", kBeamOutputs), 10);
     const Failure f = expectFailure(r, 2, "EulerImplicitSolver 'solver'",
                                     "the implicit Euler system matrix is not positive definite (CholmodSolver: matrix not positive definite: pivot of "
                                     "column ");
