@@ -5,7 +5,10 @@
 //   K(x_i) dx = r(x_i),  x_{i+1} = x_i + alpha dx
 // with a backtracking line search on the total potential Pi = W - f_ext.x (Armijo, halving alpha
 // until Pi(x + alpha dx) <= Pi(x) - 1e-4 alpha r.dx, at most 10 times; an element made undefined
-// by a trial step gives Pi = +inf and is backed off). Converged when ||r||_2 <= residualTolerance *
+// by a trial step gives Pi = +inf and is backed off). Where the forces have no potential
+// (SoftBodyModel::hasPotential() false: the Sofa formulation of corotational "large") Pi is no
+// merit function and every step is taken in full, as SOFA does (a merit function for that case is
+// future work). Converged when ||r||_2 <= residualTolerance *
 // max(||f_ext||_2, ||f_int(x_0)||_2, 1 mN) or when a full Newton step is below correctionTolerance
 // (||dx||_inf, mm: the residual is then at round-off level), or when the residual is within 1e3
 // times the tolerance and an iteration no longer halves it (the round-off floor of large meshes). With loadSteps = S the load is applied as f_ext * s/S, s = 1..S.

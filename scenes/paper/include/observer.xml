@@ -26,7 +26,9 @@
     <MeshGmshLoader name="loader" filename="../../diamond/diamond.msh"/>
     <MeshTopology name="topology" src="@loader"/>
     <MechanicalObject name="dofs" src="@loader"/>
-    <TetrahedronFEMForceField name="fem" method="large" youngModulus="180" poissonRatio="0.45"/>
+    <!-- formulation energy: the constrained quasi-static Newton needs the exact tangent here (on
+         SOFA's R K0 R^T it converges linearly, 0.76-0.95 per iteration, and runs out of iterations) -->
+    <TetrahedronFEMForceField name="fem" method="large" formulation="energy" youngModulus="180" poissonRatio="0.45"/>
     <UniformMass name="mass" totalMass="0.5"/>
     <BoxROI name="base" box="-16 -16 -41 16 16 46"/>
     <FixedConstraint name="fixed" indices="@base.indices"/>
