@@ -205,7 +205,7 @@ const size_t kBeamNodes = 20;
 std::string outputBeam(const fs::path& dir, const std::string& method, const std::string& tipLoad, const std::string& solver,
                        const std::string& outputs) {
     std::string xml = beamScene(writeBeamMesh(dir), outputs);
-    xml = replaced(xml, R"(method="large")", "method=\"" + method + "\"");
+    xml = replaced(xml, R"(method="large")", femMethodAttributes(method));  // "large/energy" too
     xml = replaced(xml, R"(totalForce="0 0 -1")", tipLoad);
     return replaced(xml, "<EulerImplicitSolver/>", solver);
 }
