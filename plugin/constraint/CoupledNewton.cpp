@@ -36,6 +36,12 @@ void CoupledNewton::solveWithContinuation(Eigen::VectorXd& x, Eigen::VectorXd& l
     settings.maxPieces = component.continuationPieces.get();
     fem::AdaptiveContinuation continuation(settings);
     Eigen::VectorXd xConverged = x, lambdaConverged = lambda;
+    // The loads are walked with the commands: piece t solves with f_ext - (1 - t) r_0, r_0 the
+    // residual at (x_k, lambda_k), so that t = 0 is the start state's own equilibrium (a sample
+    // that starts from rest under the whole gravity load, as the first one, is walked to it too).
+    loadOffset_.resize(0);
+    Eigen::VectorXd startResidual;
+    calcResidual(x, lambda, startResidual);
     std::vector<double> history;
     std::string indefinite;  // the last piece failed with W_aa indefinite at an iterate: its message
     while (!continuation.isDone()) {
@@ -66,6 +72,7 @@ void CoupledNewton::solveWithContinuation(Eigen::VectorXd& x, Eigen::VectorXd& l
                 commands[i].value = s == 1.0 ? c.value : lambdaStart[k] + s * (c.value - lambdaStart[k]);
             }
         }
+        loadOffset_ = -(1.0 - s) * startResidual;
         // Newton from the last converged piece.
         x = xConverged;
         lambda = lambdaConverged;
@@ -84,11 +91,13 @@ void CoupledNewton::solveWithContinuation(Eigen::VectorXd& x, Eigen::VectorXd& l
         }
     }
     commands = finalCommands;
+    loadOffset_.resize(0);
 }
 
 void CoupledNewton::calcResidual(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda, Eigen::VectorXd& r) const {
     PhaseTimer timer(step_.updSpace().timing.freeMotion);
     Eigen::VectorXd load = step_.calcExternalForce();
+    if (loadOffset_.size()) load += loadOffset_;
     if (step_.getActuatorCount() > 0) load += step_.calcActuatorRows(x).transpose() * lambda;
     stepper_.calcResidual(x, load, r);
 }

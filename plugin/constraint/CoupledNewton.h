@@ -22,9 +22,11 @@
 // there cost extra residuals and stalled at the round-off floor of phi near convergence).
 //
 // Continuation (fem/Continuation.h, fem::AdaptiveContinuation): when Newton does not converge on
-// the sample's commands, the commands are interpolated from the actuators' state at x_k
-// (displacement targets, within their limits, from delta_a,k; forces from lambda_k) and walked to
-// the final ones in pieces: a piece that fails is retried at half its size from the last converged
+// the sample's commands and loads, the commands are interpolated from the actuators' state at x_k
+// (displacement targets, within their limits, from delta_a,k; forces from lambda_k) and the
+// external load from the one that holds x_k (f_ext - r_0, r_0 the residual at (x_k, lambda_k):
+// the first sample starts from rest under the whole gravity load) and walked to the final ones in
+// pieces: a piece that fails is retried at half its size from the last converged
 // piece, the piece after a converged one is twice as large, up to continuationPieces pieces tried
 // (converged or not). The equilibrium is the same (it depends on the final commands only); the
 // path to it is shorter per piece, where the approximate tangent still converges.
@@ -50,6 +52,7 @@ private:
 
     ConstraintStep& step_;
     QuasiStaticStepper& stepper_;
+    Eigen::VectorXd loadOffset_;  // -(1 - t) r_0 during a piece t < 1 (empty: none)
 };
 
 }  // namespace soro

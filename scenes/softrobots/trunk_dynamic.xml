@@ -3,10 +3,12 @@
      base, eight cables, tip effector) with EulerImplicitSolver (rayleighMass 0.1, rayleighStiffness
      0.1: SOFA's linearized implicit Euler) at dt = 0.01 s + ConstraintSolver, under gravity
      (0, -9810, 0) mm/s^2 across the trunk, so that it droops and swings down, then settles.
-     Commands as trunk_static.xml: cable L0 shortened by 20 mm (1 mm per sample), the others held at
-     their rest length; other commands with --set pullS2.value=30 --set pullL1.value=10 etc.
-     The settled state is the quasi-static equilibrium of trunk_static.xml where that one is stable
-     (tests/softrobots).
+     Commands: cable L0 shortened by 20 mm (1 mm per sample), the other cables held at their rest
+     length (displacement 0, one-sided: a cable that would have to push goes slack); other commands
+     with --set, e.g. --set pullL0.value=0 --set pullS2.value=30 --set pullL1.value=10.
+     Held by its cables, the drooping trunk buckles sideways: it settles about 11 mm off the plane
+     x = 0 (SOFA's runs: 10-26 mm; tests/softrobots). There is no quasi-static variant yet: the
+     constrained Newton converges only linearly on it (docs/softrobots.md).
      Run: build/bin/soro run scenes/softrobots/trunk_dynamic.xml --duration 10
      Units: mm, kg, s (forces in mN, stresses and Young's moduli in kPa). -->
 <Node name="root" gravity="0 -9810 0" dt="0.01">

@@ -150,9 +150,21 @@ TEST(SoftRobotsFinger, QuasiStaticAndDynamicEquilibriaAgree) {
     expectStaticAndDynamicAgree("finger", "Finger/constraints", 15, 300, {});
 }
 
-TEST(SoftRobotsTrunk, QuasiStaticAndDynamicEquilibriaAgreeWithL0At20mm) {
+TEST(SoftRobotsTrunk, DynamicRunSettlesOffItsPlaneOfSymmetryWithL0At20mm) {
+    // The drooping Trunk held by its cables (L0 shortened 20 mm, the others at their length) is
+    // unstable to sideways buckling: SOFA's dynamic runs settle 10-26 mm off the plane x = 0 of the
+    // set-up (the cables are rotated by 1.57 rad, not pi/2, so the set-up is only nearly symmetric).
+    // soro's run, the tutorial's solvers, 15 s: it settles (the tip moves less than 0.05 mm over
+    // its last second) with the tip 5 mm or more off that plane, and every cable within its stroke.
     SKIP_WITHOUT("softrobots-trunk/trunk.vtk");
-    expectStaticAndDynamicAgree("trunk", "Trunk/constraints", 25, 1500, {});
+    RobotRun run("trunk_dynamic.xml", "Trunk/constraints", 1500);
+    const ConstraintSpace& s = run.last();
+    std::printf("trunk: tip %s after %zu samples (moving %.3g mm over the last second), L0 delta %.4f mm, tensions %s mN\n",
+                format(s.deltaE).c_str(), run.samples.size() - 1, run.effectorMotionOverLast(100), s.deltaA[0], format(s.lambda).c_str());
+    EXPECT_LT(run.effectorMotionOverLast(100), 0.05);
+    EXPECT_GT(std::abs(s.deltaE[0]), 5.0);
+    EXPECT_NEAR(s.deltaA[0], 20, 1e-3);
+    for (Eigen::Index i = 0; i < s.lambda.size(); ++i) EXPECT_GE(s.lambda[i], -1e-9) << i;  // one-sided cables
 }
 
 }  // namespace

@@ -34,6 +34,9 @@ public:
     void addPositiveStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, fem::ElementMatrixSink& K) const override {
         field_.addPositiveStiffness(x, K);
     }
+    void addNewtonStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, fem::ElementMatrixSink& K) const override {
+        field_.addNewtonStiffness(x, K);
+    }
 
 private:
     const fem::ForceField& field_;

@@ -11,8 +11,7 @@
      "long" L0..L3 k up to 18 (21 points, 70 mm stroke), "short" S0..S3 k up to 8 (11 points of
      which the first 10 are used, 40 mm stroke). One-sided (minForce 0), 1 mm of travel per sample.
      Commands: the Values pullL0 ... pullS3 (mm of shortening) of the including scene.
-     A Group: included into the body's node by trunk_static.xml and trunk_dynamic.xml, which add
-     the solvers. Units mm, kg, s (mN, kPa). -->
+     A Group: included into the body's node by trunk_dynamic.xml, which adds the solvers. Units mm, kg, s (mN, kPa). -->
 <Group>
     <MeshVTKLoader name="loader" filename="../../../../shared/data/softrobots-trunk/trunk.vtk"/>
     <MeshTopology name="topology" src="@loader"/>
