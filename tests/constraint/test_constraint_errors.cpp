@@ -300,3 +300,15 @@ TEST(ConstraintErrors, CableGeometricStiffnessThroughTheMappingIsTheLengthHessia
     EXPECT_GT(K.norm(), 0);
     EXPECT_LE((K - fd).norm(), 1e-6 * K.norm());
 }
+
+// ---- ConstraintSolver: stabilityCheck ----
+
+TEST(ConstraintErrors, StabilityCheckWithADynamicSolver) {
+    // The check is of quasi-static equilibria: set with an EulerImplicitSolver, it is an error at
+    // the attribute.
+    std::string xml = cableBeamScene("small", {{"North", "north", kPoints, kPull, ""}}, R"(<EulerImplicitSolver name="solver"/>)");
+    xml = replaced(xml, R"(<ConstraintSolver name="constraints"/>)", R"(<ConstraintSolver name="constraints" stabilityCheck="every"/>)");
+    expectError(xml, locate(xml, "<ConstraintSolver", "stabilityCheck="),
+                {"ConstraintSolver 'constraints': attribute 'stabilityCheck': checks quasi-static equilibria: has no effect with "
+                 "EulerImplicitSolver 'solver'"});
+}

@@ -150,6 +150,20 @@ TEST(SoftRobotsFinger, QuasiStaticAndDynamicEquilibriaAgree) {
     expectStaticAndDynamicAgree("finger", "Finger/constraints", 15, 300, {});
 }
 
+TEST(SoftRobotsFinger, EveryQuasiStaticEquilibriumOfThePullIsStable) {
+    // stabilityCheck="every": each sample's equilibrium checked (fem/Stability.h); the finger pulled
+    // by its cable bends smoothly, so every one is stable, with the cable held (its tension inside
+    // its bounds) from the first sample on.
+    SKIP_WITHOUT("softrobots-finger/finger.vtk");
+    RobotRun run("finger_static.xml", "Finger/constraints", 12, {{"Finger/constraints.stabilityCheck", "every"}});
+    EXPECT_EQ(run.samples.at(0).stability, -1);  // the initial state is not a solve
+    for (size_t k = 1; k < run.samples.size(); ++k) {
+        EXPECT_EQ(run.samples[k].stability, 1) << "sample " << k;
+        EXPECT_EQ(run.samples[k].unstableDirections, 0) << "sample " << k;
+        EXPECT_GT(run.samples[k].lambda[0], 0) << "sample " << k;
+    }
+}
+
 TEST(SoftRobotsTrunk, DynamicRunSettlesOffItsPlaneOfSymmetryWithL0At20mm) {
     // The drooping Trunk held by its cables (L0 shortened 20 mm, the others at their length) is
     // unstable to sideways buckling: SOFA's dynamic runs settle 10-26 mm off the plane x = 0 of the
