@@ -161,7 +161,7 @@ void ImplicitEuler::step(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::Ve
 class ImplicitEuler::System : public NewtonSystem {
 public:
     System(ImplicitEuler& euler, const Eigen::VectorXd& x, const Eigen::VectorXd& v, const Eigen::VectorXd& fext, double h)
-        : e_(euler), x_(x), v_(v), fext_(fext), h_(h), massFactor_(1.0 / (h * h) + euler.settings_.rayleighMass / h),
+        : e_(euler), x_(x), fext_(fext), h_(h), massFactor_(1.0 / (h * h) + euler.settings_.rayleighMass / h),
           dampingFactor_(euler.settings_.rayleighStiffness / h), Mv_(euler.applyMass(v)) {
         if (!e_.pointMasses_.empty()) Mv_ += e_.applyPointMasses(v);
     }
@@ -214,7 +214,7 @@ private:
         return Ku;
     }
     ImplicitEuler& e_;
-    const Eigen::VectorXd &x_, &v_, &fext_;
+    const Eigen::VectorXd &x_, &fext_;
     double h_, massFactor_, dampingFactor_;
     Eigen::VectorXd Mv_;  // (M + M_p) v_n
 };
