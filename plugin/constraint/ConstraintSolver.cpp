@@ -80,9 +80,6 @@ void ConstraintSolver::init(Scene& scene) {
         if (&points.getBody() != &solver_->getBody())
             c->fail("acts on " + points.getBody().describe() + ", not on the body of " + describe() + " (" +
                     solver_->getBody().describe() + ")");
-        if (points.getMapping() &&
-            std::find(mappedPoints_.begin(), mappedPoints_.end(), &points.getPointsObject()) == mappedPoints_.end())
-            mappedPoints_.push_back(&points.getPointsObject());
         if (cable) actuators_.push_back(cable);
         else effectors_.push_back(effector);
     }
@@ -195,7 +192,8 @@ public:
                                              " is not finite (" + formatValue(lambda[i]) + " mN)");
         }
 
-        // The measured results at x_{k+1}; back into the State: the body, the tensions, the mapped points.
+        // The measured results at x_{k+1}; back into the State: the body and the tensions (the mapped
+        // points follow in Phase::Map: BarycentricMapping).
         step_.setResults(x, lambda, sample);
         bodyState.x = x;
         if (sample.index > 0) {
@@ -204,7 +202,6 @@ public:
         }
         constraints.lambda = lambda;
         constraints.deltaA = space.deltaA;
-        step_.updateMappedPoints(state, x);
         space.timing.total = msSince(start) - checkMs;
     }
 

@@ -131,7 +131,6 @@ private:
     const SoftBodySolver* solver_ = nullptr;
     std::vector<const CableBase*> actuators_;
     std::vector<const PositionEffector*> effectors_;
-    std::vector<const MechanicalObject*> mappedPoints_;  // point sets to keep up to date in the State
     const DiscreteState<ConstraintState>* variable_ = nullptr;
     HeldCompliance heldCompliance_ = HeldCompliance::Auto;
     StabilityCheck stabilityCheck_ = StabilityCheck::End;

@@ -185,21 +185,4 @@ void ConstraintStep::setResults(const Eigen::VectorXd& x, const Eigen::VectorXd&
     space_.time = sample.time;
 }
 
-namespace {
-
-void updatePoints(SimTK::State& state, const ConstraintPoints& points, const Eigen::VectorXd& x) {
-    if (!points.getMapping()) return;
-    std::vector<Vec3> p;
-    points.calcPositions(x, p);
-    SoftBodyState& s = points.getPointsObject().updState(state);
-    for (size_t i = 0; i < p.size(); ++i) s.x.segment<3>(3 * i) = p[i];
-}
-
-}  // namespace
-
-void ConstraintStep::updateMappedPoints(SimTK::State& state, const Eigen::VectorXd& x) const {
-    for (const CableBase* a : component_.getActuators()) updatePoints(state, a->getPoints(), x);
-    for (const PositionEffector* e : component_.getEffectors()) updatePoints(state, e->getPoints(), x);
-}
-
 }  // namespace soro

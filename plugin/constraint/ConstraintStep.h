@@ -77,8 +77,6 @@ public:
 
     // The measured results at x_{k+1} into the space: lambda, delta_a, delta_e, lengths, goals.
     void setResults(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda, const SampleInfo& sample);
-    // The mapped point sets of the actuators and effectors at x, in the State.
-    void updateMappedPoints(SimTK::State& state, const Eigen::VectorXd& x) const;
 
 private:
     const ConstraintSolver& component_;
