@@ -58,14 +58,13 @@ StabilityReport calcConstrainedStability(const SparseAssembler& K, const Eigen::
         return M;
     };
     // The low-rank term: its nonzero columns, scaled by |d|^1/2, with their signs.
-    Eigen::MatrixXd Us;
-    Eigen::VectorXd signs;
-    for (Eigen::Index j = 0; j < U.cols(); ++j) {
+    const auto nonzero = static_cast<Eigen::Index>((d.array() != 0).count());
+    Eigen::MatrixXd Us(n, nonzero);
+    Eigen::VectorXd signs(nonzero);
+    for (Eigen::Index j = 0, c = 0; j < U.cols(); ++j) {
         if (d[j] == 0) continue;
-        Us.conservativeResize(n, Us.cols() + 1);
-        signs.conservativeResize(signs.size() + 1);
-        Us.col(Us.cols() - 1) = std::sqrt(std::abs(d[j])) * U.col(j);
-        signs[signs.size() - 1] = d[j] > 0 ? 1.0 : -1.0;
+        Us.col(c) = std::sqrt(std::abs(d[j])) * U.col(j);
+        signs[c++] = d[j] > 0 ? 1.0 : -1.0;
     }
     const Eigen::Index r = Us.cols();
     Eigen::MatrixXd KinvU, C;  // K^-1 U and C = S^-1 + U^T K^-1 U (S^-1 = S)
