@@ -1,5 +1,6 @@
 #pragma once
 // The force fields under test, built on one mesh (tests only).
+#include "fem/BoxMesh.h"
 #include "fem/CorotationalTetrahedronFEM.h"
 #include "fem/HyperelasticTetrahedronFEM.h"
 #include "fem/LinearTetrahedronFEM.h"
@@ -8,6 +9,22 @@
 #include <string>
 
 namespace soro::fem::test {
+
+// A 2x1x1-cell box (12 tets) with per-element constants, so that element indexing is exercised.
+struct GradedBox {
+    TetMesh mesh = makeBoxMesh(Vec3(2, 1, 1.5), 2, 1, 1);
+    TetElements elements{mesh.points, mesh.tetrahedra};
+    std::vector<Lame> lame;
+    Eigen::VectorXd X = elements.getRestVector();  // rest positions, 3n
+    GradedBox() {
+        std::vector<double> E, nu;
+        for (std::size_t e = 0; e < mesh.tetrahedra.size(); ++e) {
+            E.push_back(800 + 50.0 * e);
+            nu.push_back(0.2 + 0.02 * e);
+        }
+        lame = lameFromYoungPoisson(E, nu, mesh.tetrahedra.size());
+    }
+};
 
 struct NamedModel {
     std::string name;

@@ -7,6 +7,7 @@
 // motions give no force, Sofa and Energy agree for Polar (force) and to O(strain^2) for Large,
 // and the Trunk's sliver tetrahedra give finite forces under large deformations.
 #include "DerivativeCheck.h"
+#include "Models.h"
 #include "fem/BoxMesh.h"
 #include "fem/CorotationalTetrahedronFEM.h"
 #include "fem/LinearTetrahedronFEM.h"
@@ -25,21 +26,7 @@ namespace {
 
 using Co = CorotationalTetrahedronFEM;
 
-// A 2x1x1-cell box (12 tets) with per-element constants.
-struct Fixture {
-    TetMesh mesh = makeBoxMesh(Vec3(2, 1, 1.5), 2, 1, 1);
-    TetElements elements{mesh.points, mesh.tetrahedra};
-    std::vector<Lame> lame;
-    Eigen::VectorXd X = elements.getRestVector();
-    Fixture() {
-        std::vector<double> E, nu;
-        for (std::size_t e = 0; e < mesh.tetrahedra.size(); ++e) {
-            E.push_back(800 + 50.0 * e);
-            nu.push_back(0.2 + 0.02 * e);
-        }
-        lame = lameFromYoungPoisson(E, nu, mesh.tetrahedra.size());
-    }
-};
+using Fixture = GradedBox;  // Models.h
 
 // The 12x12 K0_e of every element, in element order, from LinearTetrahedronFEM.
 std::vector<Mat12> linearElementStiffness(const TetElements& el, const std::vector<Lame>& lame) {

@@ -13,20 +13,7 @@
 namespace soro::fem::test {
 namespace {
 
-// A 2x1x1-cell box (12 tets) with per-element constants, so that element indexing is exercised.
-struct Fixture {
-    TetMesh mesh = makeBoxMesh(Vec3(2, 1, 1.5), 2, 1, 1);
-    TetElements elements{mesh.points, mesh.tetrahedra};
-    std::vector<Lame> lame;
-    Fixture() {
-        std::vector<double> E, nu;
-        for (std::size_t e = 0; e < mesh.tetrahedra.size(); ++e) {
-            E.push_back(800 + 50.0 * e);
-            nu.push_back(0.2 + 0.02 * e);
-        }
-        lame = lameFromYoungPoisson(E, nu, mesh.tetrahedra.size());
-    }
-};
+using Fixture = GradedBox;  // Models.h
 
 class Derivatives : public ::testing::TestWithParam<int> {};
 
