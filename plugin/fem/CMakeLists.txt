@@ -22,6 +22,7 @@ soro_numerics_library(soro_fem
   Actuation.cpp
   Compliance.cpp
   PseudoInverse.cpp
+  Gmres.cpp
 )
 # CHOLMOD stays private: no soro_fem header includes cholmod.h (CholmodSolver is a pimpl).
 target_link_libraries(soro_fem PRIVATE soro_cholmod ${CMAKE_DL_LIBS})

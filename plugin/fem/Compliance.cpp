@@ -21,19 +21,27 @@ Compliance calcCompliance(CholmodSolver& factor, const Eigen::MatrixXd& Ha, cons
     if (p > 0) rhs.rightCols(p) = J.transpose();
     Eigen::MatrixXd solved = rhs.cols() > 0 ? factor.solve(rhs) : rhs;
     // The geometric stiffness by Woodbury: B -= K^-1 J^T (I + G J K^-1 J^T)^-1 G J B.
+    Compliance c;
     if (p > 0) {
-        Eigen::MatrixXd KinvJt = solved.rightCols(p);
-        Eigen::MatrixXd S = Eigen::MatrixXd::Identity(p, p) + G * (J * KinvJt);
+        c.J = J;
+        c.KinvJt = solved.rightCols(p);
+        c.GJ = G * J;
+        c.capacitance.compute(Eigen::MatrixXd::Identity(p, p) + c.GJ * c.KinvJt);
         Eigen::MatrixXd B = solved.leftCols(solved.cols() - p);
-        solved.leftCols(B.cols()) = B - KinvJt * S.partialPivLu().solve(G * (J * B));
+        solved.leftCols(B.cols()) = B - c.KinvJt * c.capacitance.solve(c.GJ * B);
     }
     // W_aa and W_ea from Y.
-    Compliance c;
     c.Y = solved.leftCols(m);
     c.Waa = Ha * c.Y;
     c.Wea = He * c.Y;
     if (residual) c.z = solved.col(m);
     return c;
+}
+
+Eigen::VectorXd Compliance::solve(CholmodSolver& factor, const Eigen::VectorXd& b) const {
+    Eigen::VectorXd y = factor.solve(b);
+    if (KinvJt.cols() > 0) y -= KinvJt * capacitance.solve(GJ * y);
+    return y;
 }
 
 PointCompliance calcPointCompliance(CholmodSolver& factor, const Eigen::MatrixXd& Jt) {

@@ -26,6 +26,7 @@
 #include "fem/CholmodSolver.h"
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 
 namespace soro::fem {
 
@@ -34,6 +35,12 @@ struct Compliance {
     Eigen::MatrixXd Waa;  // m x m
     Eigen::MatrixXd Wea;  // e x m
     Eigen::VectorXd z;    // A^-1 r (3n), empty without a residual
+    // The Woodbury pieces (with J rows): K^-1 J^T, G J and the LU of I + G J K^-1 J^T, so that
+    // solve() applies the same (K + J^T G J)^-1 to further vectors.
+    Eigen::MatrixXd J, KinvJt, GJ;
+    Eigen::PartialPivLU<Eigen::MatrixXd> capacitance;
+    // (K + J^T G J)^-1 b with the factor of K that calcCompliance used (b: 3n).
+    Eigen::VectorXd solve(CholmodSolver& factor, const Eigen::VectorXd& b) const;
 };
 
 // Y, W_aa, W_ea and z with the factor of A (of K + J^T G J when J has rows). residual: r, or

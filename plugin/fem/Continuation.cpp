@@ -1,5 +1,6 @@
 #include "fem/Continuation.h"
 
+#include "fem/Gmres.h"
 #include "fem/StaticNewton.h"
 #include "fem/TetForceField.h"
 
@@ -21,6 +22,27 @@ constexpr int kTrials = 10;
 constexpr double kPotentialRoundoff = 1e3 * std::numeric_limits<double>::epsilon();
 // The round-off floor: within this factor of the tolerance, a residual that no longer halves is converged.
 constexpr double kFloorFactor = 1e3;
+// The inexact Newton directions: ||G - J dx|| <= kForcing ||G|| (or a tenth of the tolerance).
+constexpr double kForcing = 1e-3;
+
+// dx solving J_exact dx = G by GMRES from the tangent's solution dx (see the header); false (dx
+// unchanged) when the system has no exact product. products: the products taken.
+bool refineOnExactJacobian(NewtonSystem& system, const Eigen::VectorXd& x, const Eigen::VectorXd& G, double tolerance, Eigen::VectorXd& dx,
+                           int& products) {
+    Eigen::VectorXd probe;
+    if (!system.applyJacobian(x, dx, probe)) return false;
+    const LinearOperator jacobian = [&](const Eigen::VectorXd& v, Eigen::VectorXd& out) { system.applyJacobian(x, v, out); };
+    const LinearOperator tangent = [&](const Eigen::VectorXd& in, Eigen::VectorXd& out) { system.solveTangent(in, out); };
+    GmresSettings settings;
+    const double norm = G.norm();
+    settings.tolerance = norm > 0 ? std::max(kForcing, 0.1 * tolerance / norm) : kForcing;
+    Eigen::VectorXd refined = dx;
+    const GmresResult result = solveGmres(jacobian, tangent, G, refined, settings);
+    products += result.products + 1;
+    // Not converged within its budget: still the better direction where the residual shrank.
+    if (result.converged || result.relativeResidual < 1) dx.swap(refined);
+    return true;
+}
 }  // namespace
 
 AdaptiveContinuation::AdaptiveContinuation(ContinuationSettings settings) : settings_(settings) {
@@ -100,6 +122,8 @@ NewtonIterationResult iterateNewton(NewtonSystem& system, Eigen::VectorXd& x, co
             return fail(NewtonOutcome::Undefined, iterationText() + e.what());
         }
         system.solveTangent(G, dx);
+        const double tangentCorrection = dx.norm();  // ||J_tangent^-1 G||, the monotonicity test's reference
+        if (!potential && settings.krylov) refineOnExactJacobian(system, x, G, settings.tolerance, dx, result.jacobianProducts);
 
         // A full step below the correction tolerance is converged: the residual is then at round-off level.
         if (dx.lpNorm<Eigen::Infinity>() <= settings.correctionTolerance) {
@@ -151,7 +175,7 @@ NewtonIterationResult iterateNewton(NewtonSystem& system, Eigen::VectorXd& x, co
             // Natural monotonicity (Deuflhard): the simplified Newton correction J(x_i)^-1 G(trial),
             // with the factor at hand, shrinks. Unlike ||G||, it lets a good full step through
             // whose residual grows on the way (large rotations).
-            const double correction = dx.norm();
+            const double correction = tangentCorrection;
             for (int k = 0; k < kTrials && !accepted; ++k, alpha *= 0.5) {
                 trial = x + alpha * dx;
                 try {

@@ -16,10 +16,19 @@
 //   - the potential Phi where the system has one (G = -grad Phi): Armijo
 //       Phi(x + a dx) <= Phi(x) - 1e-4 a G.dx + 1e3 eps |Phi|_mag
 //     (|Phi|_mag: the size of the terms summed in Phi, the last term its round-off);
-//   - otherwise Deuflhard's natural monotonicity test: the simplified Newton correction with the
-//     factor at hand shrinks, ||J(x)^-1 G(x + a dx)|| <= (1 - a/4) ||dx||, or the trial is
-//     converged. (A monotone ||G|| crawls where a good full step makes the residual grow on the
-//     way, as under large rotations: a NeoHookean beam took 1e3 iterations instead of 14.)
+//   - otherwise (no potential: SOFA's corotational force, whose Jacobian is not symmetric and not
+//     the positive definite tangent the system factors) the direction solves the exact Jacobian:
+//     GMRES (fem/Gmres.h) on J_exact dx = G with the system's exact product J_exact v
+//     (NewtonSystem::applyJacobian; finite differences of G are not accurate enough: the edge
+//     frames of sliver elements turn so fast that a forward difference is 2 % off at its best
+//     step on the Trunk), preconditioned by the factored tangent and started from its solution,
+//     to ||G - J_exact dx|| <= max(1e-3 ||G||, tolerance / 10) (an inexact Newton direction), with the natural monotonicity test below measured against the
+//     tangent's own correction ||J^-1 G(x)|| (descent: along the exact Newton direction every
+//     ||P G|| decreases, P fixed). (The tangent alone converges linearly at large rotations; a
+//     residual-norm merit crawls, sliver elements' forces dominating it.) With krylov off, or
+//     without the product: Deuflhard's natural monotonicity test, the simplified Newton correction
+//     with the factor at hand shrinks, ||J(x)^-1 G(x + a dx)|| <= (1 - a/4) ||dx||, or the trial
+//     is converged.
 // A trial state where an element is undefined (Phi = +inf, G throws InvertedElementError) is
 // backed off like a rejected one. Convergence tests (from the StaticSolver of SOFA, plus a floor):
 //   ||G|| <= tolerance, or a full step with ||dx||_inf <= correctionTolerance (mm), or
@@ -78,6 +87,12 @@ public:
     virtual void factorTangent(const Eigen::VectorXd& x, int iteration) = 0;
     // dx = J^-1 G with the last factor.
     virtual void solveTangent(const Eigen::VectorXd& G, Eigen::VectorXd& dx) = 0;
+    // Jv = -(dG/dx)(x) v, the exact Jacobian along v (fixed DOFs 0); false when the system has no
+    // such product (iterateNewton then keeps the factored tangent's directions).
+    virtual bool applyJacobian(const Eigen::VectorXd& x, const Eigen::VectorXd& v, Eigen::VectorXd& Jv) {
+        (void)x, (void)v, (void)Jv;
+        return false;
+    }
 };
 
 struct NewtonIterationSettings {
@@ -86,6 +101,7 @@ struct NewtonIterationSettings {
     double tolerance = 0;              // on ||G||_2 (absolute, in G's unit)
     double correctionTolerance = 0;    // on ||dx||_inf
     bool lineSearch = true;
+    bool krylov = true;                // without a potential: directions on the exact Jacobian by GMRES
 };
 
 enum class NewtonOutcome {
@@ -101,6 +117,7 @@ struct NewtonIterationResult {
     NewtonOutcome outcome = NewtonOutcome::Converged;
     int iterations = 0;                   // Newton iterations taken
     std::vector<double> residualHistory;  // ||G|| before each iteration, then at the end
+    int jacobianProducts = 0;             // finite-difference products with the exact Jacobian (GMRES)
     std::string message;                  // what went wrong (empty when converged)
     bool converged() const { return outcome == NewtonOutcome::Converged; }
 };

@@ -605,6 +605,46 @@ double CorotationalTetrahedronFEM::calcEnergyDensity(int e, const Mat3& F) const
     return hookeEnergyDensity(calcElementRotation(e, F).transpose() * F - Mat3::Identity(), lame_[e]);
 }
 
+void CorotationalTetrahedronFEM::addForceDerivative(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& v,
+                                                    Eigen::Ref<Eigen::VectorXd> df) const {
+    if (!(formulation_ == Formulation::Sofa && method_ == Method::Large)) return TetForceField::addForceDerivative(x, v, df);
+    const TetElements& el = getElements();
+    el.checkSize(x.size(), "addForceDerivative: x");
+    el.checkSize(v.size(), "addForceDerivative: v");
+    el.checkSize(df.size(), "addForceDerivative: df");
+    using Dual = Eigen::AutoDiffScalar<Eigen::Matrix<double, 1, 1>>;
+    using DualMat3 = Eigen::Matrix<Dual, 3, 3>;
+    using DualVec3 = Eigen::Matrix<Dual, 3, 1>;
+    for (int e = 0; e < el.getNumElements(); ++e) {
+        const Tet& t = el.getTet(e);
+        const Mat3 F = el.calcDeformationGradient(x, e);
+        const TetRest& rest = el.getRest(e);
+        if (!useEdgeFrame(e, F)) {
+            // The Polar fallback: its force is the corotated energy's gradient, its Hessian the exact derivative.
+            Mat12 Ke;
+            calcEnergyElementStiffness(e, F, Ke);
+            Eigen::Matrix<double, 12, 1> ve;
+            for (int a = 0; a < 4; ++a) ve.segment<3>(3 * a) = v.segment<3>(3 * t[a]);
+            const Eigen::Matrix<double, 12, 1> fe = Ke * ve;
+            for (int a = 0; a < 4; ++a) df.segment<3>(3 * t[a]) -= fe.segment<3>(3 * a);
+            continue;
+        }
+        // dF = sum_a v_a g_a^T, then dP = d/ds P(F + s dF) at s = 0 for P = R(F) sigma(sym(R^T F - I)).
+        Mat3 dF = Mat3::Zero();
+        for (int a = 0; a < 4; ++a) dF += v.segment<3>(3 * t[a]) * rest.G.col(a).transpose();
+        DualMat3 Fd;
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) Fd(i, j) = Dual(F(i, j), Eigen::Matrix<double, 1, 1>(dF(i, j)));
+        const DualVec3 e1 = Fd * rest.Dm.col(0).cast<Dual>(), e2 = Fd * rest.Dm.col(1).cast<Dual>();
+        const DualMat3 R = edgeFrame<Dual>(e1, e2) * restFrame_[e].transpose().cast<Dual>();
+        const DualMat3 P = R * hookeStress<DualMat3>(R.transpose() * Fd - DualMat3::Identity(), lame_[e]);
+        Mat3 dP;
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) dP(i, j) = P(i, j).derivatives()[0];
+        el.addElementForce(e, dP, df);  // df_a += -V0 dP g_a
+    }
+}
+
 Mat3 CorotationalTetrahedronFEM::calcSofaFirstPiola(int e, const Mat3& R, const Mat3& F) const {
     // P = R sigma(sym(R^T F - I)): the nodal forces -V0 P g_a are -R K0 (R^T x - x0)
     return R * hookeStress<Mat3>(R.transpose() * F - Mat3::Identity(), lame_[e]);

@@ -97,6 +97,11 @@ public:
     // converges linearly (the SoftRobots Trunk drooping under gravity: not at all in 25). Energy:
     // addStiffness.
     void addNewtonStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, ElementMatrixSink& K) const override;
+    // Sofa, Large: the exact derivative of SOFA's force along v, rotation derivative included (the
+    // edge frame differentiated by forward-mode AD in the single direction dF = sum_a v_a g_a^T;
+    // degenerate frames: the Polar fallback's exact tangent). Otherwise the default.
+    void addForceDerivative(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& v,
+                            Eigen::Ref<Eigen::VectorXd> df) const override;
     // Large: the forces in the element frames, fused over each element (see the .cpp); the same
     // P as calcFirstPiola to round-off (Sofa: without the rotation-derivative term). Polar: the
     // default (the same force in both formulations).

@@ -57,6 +57,26 @@ public:
     virtual void addNewtonStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, ElementMatrixSink& K) const {
         addStiffness(x, K);
     }
+    // df += (df/dx)(x) v: the exact directional derivative of addForce (mN), whether or not the
+    // force has a potential, for Newton on the exact Jacobian (fem/Continuation.h: GMRES on
+    // SOFA's "large" force, whose Jacobian is not symmetric and not any tangent we factor).
+    // Default: -K v with the blocks of addNewtonStiffness, exact where that is the force's
+    // derivative (every field but SOFA's "large", which overrides this).
+    virtual void addForceDerivative(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& v,
+                                    Eigen::Ref<Eigen::VectorXd> df) const {
+        struct Product : ElementMatrixSink {
+            const Eigen::Ref<const Eigen::VectorXd>& v;
+            Eigen::Ref<Eigen::VectorXd>& df;
+            Product(const Eigen::Ref<const Eigen::VectorXd>& v_, Eigen::Ref<Eigen::VectorXd>& df_) : v(v_), df(df_) {}
+            void addElementMatrix(const Tet& nodes, const Mat12& Ke) override {
+                Eigen::Matrix<double, 12, 1> ve;
+                for (int a = 0; a < 4; ++a) ve.segment<3>(3 * a) = v.segment<3>(3 * nodes[a]);
+                const Eigen::Matrix<double, 12, 1> fe = Ke * ve;
+                for (int a = 0; a < 4; ++a) df.segment<3>(3 * nodes[a]) -= fe.segment<3>(3 * a);
+            }
+        } product(v, df);
+        addNewtonStiffness(x, product);
+    }
     // A positive semi-definite approximation of K, for Newton iterations where the exact tangent
     // is indefinite (corotational elements under strong compression). Default: the exact K.
     virtual void addPositiveStiffness(const Eigen::Ref<const Eigen::VectorXd>& x, ElementMatrixSink& K) const {

@@ -102,18 +102,9 @@ void HyperelasticTetrahedronFEM::addPositiveStiffness(const Eigen::Ref<const Eig
     const TetElements& el = getElements();
     el.checkSize(x.size(), "addPositiveStiffness: x");
     Mat12 Ke;
-    Eigen::SelfAdjointEigenSolver<Mat12> eigen;
     for (int e = 0; e < el.getNumElements(); ++e) {
         calcElementStiffnessMatrix(e, el.calcDeformationGradient(x, e), Ke);
-        // K_e+ = V max(Lambda, 0) V^T; K_e itself where no eigenvalue is negative beyond the
-        // round-off of the three null translations
-        eigen.compute(Ke);
-        const auto& l = eigen.eigenvalues();
-        if (l.minCoeff() < -1e-12 * l.cwiseAbs().maxCoeff()) {
-            const Mat12& V = eigen.eigenvectors();
-            Ke.noalias() = V * l.cwiseMax(0.0).asDiagonal() * V.transpose();
-            Ke = 0.5 * (Ke + Ke.transpose()).eval();
-        }
+        projectOntoPositive(Ke);
         K.addElementMatrix(el.getTet(e), Ke);
     }
 }

@@ -206,6 +206,15 @@ public:
         e_.factorSystem(x, h_, 1.0, report);
     }
     void solveTangent(const Eigen::VectorXd& R, Eigen::VectorXd& dx) override { dx = e_.solver_.solve(R); }
+    bool applyJacobian(const Eigen::VectorXd& x, const Eigen::VectorXd& v, Eigen::VectorXd& Jv) override {
+        // -dR/dx v = -(df_int/dx) v + (1/h^2 + alpha/h) M v + M_p v / h^2 + (beta/h) K(x_n) v
+        e_.model_.calcForceDerivative(x, v, Jv);
+        Jv = e_.applyMass(massFactor_ * v) - Jv;
+        if (!e_.pointMasses_.empty()) Jv += e_.applyPointMasses(v / (h_ * h_));
+        if (dampingFactor_ != 0) Jv += dampingFactor_ * applyStartStiffness(v);
+        e_.model_.zeroFixed(Jv);
+        return true;
+    }
 
 private:
     // K(x_n) u

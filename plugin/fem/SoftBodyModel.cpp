@@ -1,5 +1,7 @@
 #include "fem/SoftBodyModel.h"
 
+#include "fem/TetForceField.h"
+
 #include <Eigen/Geometry>
 
 namespace soro::fem {
@@ -24,6 +26,12 @@ void SoftBodyModel::calcInternalForce(const Eigen::VectorXd& x, Eigen::VectorXd&
     if (restSpringStiffness.size()) f.array() -= restSpringStiffness.array() * (x - restPositions).array();
 }
 
+void SoftBodyModel::calcForceDerivative(const Eigen::VectorXd& x, const Eigen::VectorXd& v, Eigen::VectorXd& df) const {
+    df.setZero(size());
+    for (const ForceField* ff : forceFields) ff->addForceDerivative(x, v, df);
+    if (restSpringStiffness.size()) df.array() -= restSpringStiffness.array() * v.array();
+}
+
 void SoftBodyModel::assembleStiffness(const Eigen::VectorXd& x, double kScale, SparseAssembler& A, bool positive) const {
     A.setZero();
     for (const ForceField* ff : forceFields) {
@@ -34,9 +42,19 @@ void SoftBodyModel::assembleStiffness(const Eigen::VectorXd& x, double kScale, S
     if (kScale != 1.0) A.scale(kScale);
 }
 
-void SoftBodyModel::assembleNewtonStiffness(const Eigen::VectorXd& x, SparseAssembler& A) const {
+void SoftBodyModel::assembleNewtonStiffness(const Eigen::VectorXd& x, SparseAssembler& A, bool projected) const {
     A.setZero();
-    for (const ForceField* ff : forceFields) ff->addNewtonStiffness(x, A);
+    // The blocks through a projection onto their positive parts.
+    struct Projecting : ElementMatrixSink {
+        ElementMatrixSink& out;
+        explicit Projecting(ElementMatrixSink& sink) : out(sink) {}
+        void addElementMatrix(const Tet& nodes, const Mat12& Ke) override {
+            Mat12 projected = Ke;
+            projectOntoPositive(projected);
+            out.addElementMatrix(nodes, projected);
+        }
+    } projecting(A);
+    for (const ForceField* ff : forceFields) ff->addNewtonStiffness(x, projected ? static_cast<ElementMatrixSink&>(projecting) : A);
     if (restSpringStiffness.size()) A.addDiagonal(restSpringStiffness);
 }
 

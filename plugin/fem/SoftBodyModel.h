@@ -34,12 +34,19 @@ struct SoftBodyModel {
     double calcStrainEnergy(const Eigen::VectorXd& x) const;
     // f = f_int(x); throws what the force fields throw (InvertedElementError).
     void calcInternalForce(const Eigen::VectorXd& x, Eigen::VectorXd& f) const;
+    // df = (df_int/dx)(x) v, the exact derivative of f_int along v (ForceField::addForceDerivative,
+    // + the rest springs), for Newton on the exact Jacobian.
+    void calcForceDerivative(const Eigen::VectorXd& x, const Eigen::VectorXd& v, Eigen::VectorXd& df) const;
     // A = kScale * K(x) (+ the rest springs), into an assembler built by makeAssembler() (values set, not added).
     // positive: the force fields' positive semi-definite approximations instead of the exact K.
     void assembleStiffness(const Eigen::VectorXd& x, double kScale, SparseAssembler& A, bool positive = false) const;
     // The tangent for quasi-static Newton iterations (ForceField::addNewtonStiffness, + the rest
     // springs), into an assembler built by makeAssembler() (values set, not added).
-    void assembleNewtonStiffness(const Eigen::VectorXd& x, SparseAssembler& A) const;
+    // projected: each element block projected onto its positive semi-definite part
+    // (projectOntoPositive), for where the tangent is indefinite: closer to the exact Jacobian than
+    // the positive approximations (R K0 R^T), so that Newton on the exact one (GMRES) converges
+    // in few products with it as the preconditioner.
+    void assembleNewtonStiffness(const Eigen::VectorXd& x, SparseAssembler& A, bool projected = false) const;
     // Both of the above at the same x (kScale 1, exact K) in one pass over each force field's elements.
     void assembleStiffnessAndForce(const Eigen::VectorXd& x, SparseAssembler& A, Eigen::VectorXd& f) const;
     // The assembler of this body's pattern and fixed DOFs.

@@ -46,6 +46,12 @@ public:
     }
     void factorTangent(const Eigen::VectorXd& x, int iteration) override { newton_.factor(x, iteration, report_); }
     void solveTangent(const Eigen::VectorXd& r, Eigen::VectorXd& dx) override { dx = newton_.solver_.solve(r); }
+    bool applyJacobian(const Eigen::VectorXd& x, const Eigen::VectorXd& v, Eigen::VectorXd& Jv) override {
+        newton_.model_.calcForceDerivative(x, v, Jv);
+        Jv = -Jv;
+        newton_.model_.zeroFixed(Jv);
+        return true;
+    }
 
 private:
     StaticNewton& newton_;
@@ -60,10 +66,17 @@ void StaticNewton::factor(const Eigen::VectorXd& x, int iteration, const NewtonR
             solver_.factorize(K_);
         } catch (const NotPositiveDefiniteError&) {
             // The exact tangent is indefinite here (e.g. corotational elements under strong
-            // compression): Newton goes on with the force fields' positive approximations.
+            // compression): Newton goes on with its element-wise projection onto the positive
+            // semi-definite blocks (closest to it: a good preconditioner for the exact Jacobian),
+            // or, where that is singular, with the force fields' positive approximations.
             ++positiveTangentFactorizations_;
-            model_.assembleStiffness(x, 1.0, K_, true);
-            solver_.factorize(K_);
+            try {
+                model_.assembleNewtonStiffness(x, K_, true);
+                solver_.factorize(K_);
+            } catch (const NotPositiveDefiniteError&) {
+                model_.assembleStiffness(x, 1.0, K_, true);
+                solver_.factorize(K_);
+            }
         }
     } catch (const NotPositiveDefiniteError& e) {
         // A node that no element holds has no stiffness at all: say so, it is a mesh problem.

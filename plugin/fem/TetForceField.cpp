@@ -1,5 +1,7 @@
 #include "fem/TetForceField.h"
 
+#include <Eigen/Eigenvalues>
+
 namespace soro::fem {
 
 double TetForceField::calcEnergy(const Eigen::Ref<const Eigen::VectorXd>& x) const {
@@ -58,6 +60,16 @@ std::vector<double> TetForceField::calcVonMisesStress(const Eigen::Ref<const Eig
     for (int e = 0; e < elements_.getNumElements(); ++e)
         vm[e] = calcElementVonMises(e, elements_.calcDeformationGradient(x, e));
     return vm;
+}
+
+void projectOntoPositive(Mat12& Ke) {
+    const Eigen::SelfAdjointEigenSolver<Mat12> eigen(Ke);
+    const auto& l = eigen.eigenvalues();
+    if (l.minCoeff() < -1e-12 * l.cwiseAbs().maxCoeff()) {
+        const Mat12& V = eigen.eigenvectors();
+        Ke.noalias() = V * l.cwiseMax(0.0).asDiagonal() * V.transpose();
+        Ke = 0.5 * (Ke + Ke.transpose()).eval();
+    }
 }
 
 }  // namespace soro::fem

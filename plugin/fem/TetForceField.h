@@ -15,6 +15,12 @@
 
 namespace soro::fem {
 
+// K_e+ = V max(Lambda, 0) V^T, the projection of a symmetric element block onto the positive
+// semi-definite ones (K_e = V Lambda V^T); K_e itself where no eigenvalue is negative beyond the
+// round-off of the null translations (1e-12 of the largest). For the Newton tangents of models
+// whose exact one is indefinite (hyperelastic, corotational under compression).
+void projectOntoPositive(Mat12& Ke);
+
 // Thrown by force fields whose energy is undefined for det F <= 0 (NeoHookean): addForce and
 // addStiffness throw it on the first inverted element (the output may then hold the contributions
 // of the elements before it); calcEnergy returns +infinity instead so that a line search backs off.

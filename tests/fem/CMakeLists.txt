@@ -13,6 +13,7 @@ soro_add_numerics_test(fem_tests soro_fem
   test_stability.cpp
   test_newton.cpp
   test_constraint_math.cpp
+  test_exact_jacobian.cpp
 )
 # test_sparse_solver.cpp calls libgomp directly (a parallel region that is not CHOLMOD's).
 target_link_libraries(fem_tests PRIVATE gomp)

@@ -27,6 +27,11 @@ public:
     Eigen::MatrixXd K;
 };
 
+// max |a - b| / max |b|: how far a is from the reference b, relative to its largest entry.
+inline double relMax(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+    return (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
+}
+
 inline Eigen::VectorXd calcForce(const ForceField& ff, const Eigen::VectorXd& x) {
     Eigen::VectorXd f = Eigen::VectorXd::Zero(x.size());
     ff.addForce(x, f);

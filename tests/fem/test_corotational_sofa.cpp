@@ -114,10 +114,6 @@ struct Reference {
     }
 };
 
-double relMax(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
-    return (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
-}
-
 const char* name(Co::Method m) { return m == Co::Method::Large ? "Large" : "Polar"; }
 
 // (a) The force is -R K0 (R^T x - x0), element by element, on random states with large
