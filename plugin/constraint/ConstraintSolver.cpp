@@ -158,6 +158,7 @@ public:
         ConstraintSpace& space = step_.updSpace();
         space.saturated.assign(m, false);
         space.newtonIterations = 0;
+        space.jacobianProducts = 0;
         space.timing = {};
         space.refactored = false;
         space.complianceError = std::numeric_limits<double>::quiet_NaN();
@@ -274,7 +275,7 @@ private:
                 PhaseTimer timer(space.timing.freeMotion);
                 dynamic_->freeMotionSubstep(x, v, load);
             }
-            Eigen::MatrixXd Y = step_.linearize(*stepper_, x);
+            Eigen::MatrixXd Y = step_.linearize(*stepper_, x).Y;
             if (m > 0) {
                 PhaseTimer timer(space.timing.actuation);
                 lambda = step_.solveTensions(lambdaStart, deltaAPrev);

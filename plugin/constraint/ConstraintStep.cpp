@@ -108,7 +108,7 @@ void ConstraintStep::calcGeometricStiffness(const Eigen::VectorXd& x, const Eige
 
 // ---- Linearization and actuation ----
 
-Eigen::MatrixXd ConstraintStep::linearize(SoftBodyStepper& stepper, const Eigen::VectorXd& x, const Eigen::VectorXd* residual,
+fem::Compliance ConstraintStep::linearize(SoftBodyStepper& stepper, const Eigen::VectorXd& x, const Eigen::VectorXd* residual,
                                           Eigen::VectorXd* z, const Eigen::VectorXd* tensions, bool refactor) {
     // The rows at x (and the cables' geometric stiffness).
     Eigen::MatrixXd Ha, He, J, G;
@@ -136,7 +136,7 @@ Eigen::MatrixXd ConstraintStep::linearize(SoftBodyStepper& stepper, const Eigen:
         space_.deltaAFree += Ha * *z;
         space_.deltaEFree += He * *z;
     }
-    return std::move(c.Y);
+    return c;
 }
 
 Eigen::VectorXd ConstraintStep::solveTensions(const Eigen::VectorXd& lambdaPrev, const Eigen::VectorXd& deltaAPrev) {

@@ -7,6 +7,7 @@
 // run's commands and the ConstraintSpace, times the phases and words the errors. Per run.
 #include "constraint/ConstraintSolver.h"
 #include "fem/Actuation.h"
+#include "fem/Compliance.h"
 
 #include <chrono>
 #include <stdexcept>
@@ -66,8 +67,9 @@ public:
     // Rows, operator factor and compliance at x (Eq. 4-5) into the space: W_aa, W_ea and
     // delta_free = delta(x) + H z, z = A^-1 r the Newton correction of a residual r (none: z = 0);
     // with tensions, the cables' geometric stiffness in A. The factor is the stepper's operator at
-    // x (refactor) or its last one. Returns Y = A^-1 H_a^T.
-    Eigen::MatrixXd linearize(SoftBodyStepper& stepper, const Eigen::VectorXd& x, const Eigen::VectorXd* residual = nullptr,
+    // x (refactor) or its last one. Returns Y = A^-1 H_a^T and the Woodbury pieces (fem::Compliance;
+    // its W_aa and W_ea are moved into the space).
+    fem::Compliance linearize(SoftBodyStepper& stepper, const Eigen::VectorXd& x, const Eigen::VectorXd* residual = nullptr,
                               Eigen::VectorXd* z = nullptr, const Eigen::VectorXd* tensions = nullptr, bool refactor = true);
     // lambda from the commands on the space's W_aa and delta_a_free (the box QP from lambda_prev;
     // delta_a_prev for the displacement limits); sets the space's saturation flags and the QP's

@@ -21,6 +21,23 @@
 // iteration's. Corrections that shrink are taken in full without a merit evaluation (a line search
 // there cost extra residuals and stalled at the round-off floor of phi near convergence).
 //
+// Exact Jacobian: the step above is Newton on an approximate Jacobian (the body's factored tangent
+// is the corotated energy's Hessian, or SOFA's R K0 R^T where that is indefinite, e.g. a trunk
+// compressed by its held cables: the corrections then shrink linearly, by 0.78 per iteration on
+// the SoftRobots Trunk). Once an iteration's correction shrank by less than 10x, the later ones
+// solve the coupled linearization with the exact Jacobian for the active set of that iteration's
+// QP, by GMRES (fem/Gmres.h) preconditioned by the step above and started from it:
+//   unknowns (dx, dlambda); rows  -(df/dx) dx + J^T G J dx - H_a^T dlambda = r    (force, mN)
+//                                  H_F dx / w = -(delta_F(x) - target_F) / w     (targets met, mN)
+//                                  dlambda_B = lambda_B* - lambda_B                (at a bound / force)
+// with df/dx the force fields' exact derivative (QuasiStaticStepper::calcResidualDerivative), F
+// the displacement targets whose QP tension is inside its bounds, B the other actuators (lambda_B*
+// their QP tension), to a relative residual of 1e-3 (an inexact Newton step). Its step length is
+// then Deuflhard's natural monotonicity test instead of the merit below: the first a = 1, 1/2,
+// ..., 1/512 whose simplified correction (the approximate step for the trial's right-hand side,
+// same active set) has ||dx_s||_2 <= (1 - a/4) ||dx_approx||_2 (a = 1/2 when none: the residual
+// norm, dominated by the forces of sliver elements, let only 1/16 steps through on the Trunk).
+//
 // Continuation (fem/Continuation.h, fem::AdaptiveContinuation): when Newton does not converge on
 // the sample's commands and loads, the commands are interpolated from the actuators' state at x_k
 // (displacement targets, within their limits, from delta_a,k; forces from lambda_k) and the

@@ -59,7 +59,7 @@ Eigen::VectorXd FactorReuse::solveSample(Eigen::VectorXd& x, Eigen::VectorXd& v,
     // W: exact mode by a multi-column solve; reuse: from the held compliance (the same W).
     Eigen::MatrixXd Y, ha;
     if (usesPointCompliance()) ha = linearizeWithPointCompliance(x);
-    else Y = step_.linearize(stepper_, x);  // with the factor held (the step's)
+    else Y = step_.linearize(stepper_, x).Y;  // with the factor held (the step's)
     if (space.refactored) adaptAllowedDeformationChange(strain);
     if (checkStepper_) {
         const Clock::time_point checkStart = Clock::now();

@@ -42,6 +42,12 @@ public:
         r += load;
         model.zeroFixed(r);
     }
+    void calcResidualDerivative(const Eigen::VectorXd& x, const Eigen::VectorXd& v, Eigen::VectorXd& dr) const override {
+        const fem::SoftBodyModel& model = newton_.getModel();
+        model.calcForceDerivative(x, v, dr);
+        model.zeroFixed(dr);
+    }
+    void zeroFixed(Eigen::VectorXd& v) const override { newton_.getModel().zeroFixed(v); }
     bool hasPotential() const override { return newton_.getModel().hasPotential(); }
     fem::StabilityReport calcStability(const Eigen::VectorXd& x, const Eigen::MatrixXd& held, const Eigen::MatrixXd& U,
                                        const Eigen::VectorXd& d) override {

@@ -47,6 +47,11 @@ class QuasiStaticStepper : public SoftBodyStepper {
 public:
     // The equilibrium residual r = load + f_int(x) (fixed DOFs zeroed, 3n, mN).
     virtual void calcResidual(const Eigen::VectorXd& x, const Eigen::VectorXd& load, Eigen::VectorXd& r) const = 0;
+    // Its exact derivative along v at constant load, dr = (df_int/dx)(x) v (fixed DOFs zeroed;
+    // fem::SoftBodyModel::calcForceDerivative), for Newton on the exact Jacobian.
+    virtual void calcResidualDerivative(const Eigen::VectorXd& x, const Eigen::VectorXd& v, Eigen::VectorXd& dr) const = 0;
+    // Zeroes the fixed DOFs of v (3n).
+    virtual void zeroFixed(Eigen::VectorXd& v) const = 0;
     // Whether f_int is the gradient of an energy (fem::SoftBodyModel::hasPotential), so that a
     // line search may use the energy; otherwise the residual norm.
     virtual bool hasPotential() const = 0;

@@ -7,8 +7,7 @@
      length (displacement 0, one-sided: a cable that would have to push goes slack); other commands
      with --set, e.g. --set pullL0.value=0 --set pullS2.value=30 --set pullL1.value=10.
      Held by its cables, the drooping trunk buckles sideways: it settles about 11 mm off the plane
-     x = 0 (SOFA's runs: 10-26 mm; tests/softrobots). There is no quasi-static variant yet: the
-     constrained Newton converges only linearly on it (docs/softrobots.md).
+     x = 0 (SOFA's runs: 10-26 mm; tests/softrobots), where trunk_static.xml ends too.
      Run: build/bin/soro run scenes/softrobots/trunk_dynamic.xml --duration 10
      Units: mm, kg, s (forces in mN, stresses and Young's moduli in kPa). -->
 <Node name="root" gravity="0 -9810 0" dt="0.01">
