@@ -246,7 +246,7 @@ void CoupledNewton::solveCoupled(Eigen::VectorXd& x, Eigen::VectorXd& lambda, co
         Eigen::VectorXd dLambda = lambdaNew - lambda;
         Eigen::VectorXd dx = z + compliance.Y * dLambda;
         // Converging linearly: the exact Jacobian from now on.
-        if (history.size() >= 2 && history.back() > kLinearRate * history[history.size() - 2]) exactJacobian = true;
+        if (!stepper_.hasPotential() && history.size() >= 2 && history.back() > kLinearRate * history[history.size() - 2]) exactJacobian = true;
         double a = 1;
         if (exactJacobian) {
             // GMRES on the exact linearization from the approximate step, then the natural

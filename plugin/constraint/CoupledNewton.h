@@ -24,7 +24,9 @@
 // Exact Jacobian: the step above is Newton on an approximate Jacobian (the body's factored tangent
 // is the corotated energy's Hessian, or SOFA's R K0 R^T where that is indefinite, e.g. a trunk
 // compressed by its held cables: the corrections then shrink linearly, by 0.78 per iteration on
-// the SoftRobots Trunk). Once an iteration's correction shrank by less than 10x, the later ones
+// the SoftRobots Trunk). For a force without a potential (SOFA's "large"; the energy-consistent
+// models keep the step above and its merit line search: on the paper's observer the exact path
+// reached an inverted element, not yet understood), once a correction shrank by less than 10x, the later ones
 // solve the coupled linearization with the exact Jacobian for the active set of that iteration's
 // QP, by GMRES (fem/Gmres.h) preconditioned by the step above and started from it:
 //   unknowns (dx, dlambda); rows  -(df/dx) dx + J^T G J dx - H_a^T dlambda = r    (force, mN)

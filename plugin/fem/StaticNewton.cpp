@@ -70,10 +70,19 @@ void StaticNewton::factor(const Eigen::VectorXd& x, int iteration, const NewtonR
             // semi-definite blocks (closest to it: a good preconditioner for the exact Jacobian),
             // or, where that is singular, with the force fields' positive approximations.
             ++positiveTangentFactorizations_;
-            try {
-                model_.assembleNewtonStiffness(x, K_, true);
-                solver_.factorize(K_);
-            } catch (const NotPositiveDefiniteError&) {
+            // (Forces with a potential keep the positive approximations: their Newton and line
+            // search were tuned on those; with the projection the constraint test beam converged
+            // linearly.)
+            bool factored = false;
+            if (!model_.hasPotential()) {
+                try {
+                    model_.assembleNewtonStiffness(x, K_, true);
+                    solver_.factorize(K_);
+                    factored = true;
+                } catch (const NotPositiveDefiniteError&) {
+                }
+            }
+            if (!factored) {
                 model_.assembleStiffness(x, 1.0, K_, true);
                 solver_.factorize(K_);
             }

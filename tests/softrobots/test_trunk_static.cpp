@@ -16,7 +16,7 @@ TEST(SoftRobotsTrunk, QuasiStaticEquilibriumWithL0At20mmIsTheSettledDynamicOne) 
     // Jacobian by GMRES) to an equilibrium the stability check finds stable; the last one (one
     // sample after the stroke) is where the dynamic run settles after 15 s, within 0.05 mm.
     SKIP_WITHOUT("softrobots-trunk/trunk.vtk");
-    RobotRun quasiStatic("trunk_static.xml", "Trunk/constraints", 21);
+    RobotRun quasiStatic("trunk_static.xml", "Trunk/constraints", 21, {{"Trunk/constraints.stabilityCheck", "every"}});
     RobotRun dynamic("trunk_dynamic.xml", "Trunk/constraints", 1500);
     const ConstraintSpace& s = quasiStatic.last();
     const ConstraintSpace& d = dynamic.last();
