@@ -39,7 +39,8 @@ class ExactLinearization {
 public:
     ExactLinearization(const ConstraintStep& step, QuasiStaticStepper& stepper, const fem::Compliance& compliance, const Eigen::VectorXd& x,
                        const Eigen::VectorXd& lambdaNew, const Eigen::VectorXd& deltaAPrev, const std::vector<ActuatorCommand>& commands)
-        : step_(step), stepper_(stepper), compliance_(compliance), x_(x), lambdaNew_(lambdaNew), factor_(stepper.updLastFactor()) {
+        : step_(step), stepper_(stepper), compliance_(compliance), x_(x), lambdaNew_(lambdaNew), Waa_(step.getSpace().Waa),
+          factor_(stepper.updLastFactor()) {
         const ConstraintSpace& space = step.getSpace();
         const std::vector<fem::ActuatorLimits>& limits = step.getLimits();
         n_ = x.size();
@@ -57,7 +58,6 @@ public:
         }
         w_ = m_ > 0 ? space.Waa.diagonal().maxCoeff() : 1.0;  // mm/mN: conditions / w are forces
         Ha_ = m_ > 0 ? step.calcActuatorRows(x) : Eigen::MatrixXd(0, n_);
-        Waa_ = space.Waa;
         const Eigen::Index f = static_cast<Eigen::Index>(free_.size());
         Eigen::MatrixXd WFF(f, f);
         for (Eigen::Index a = 0; a < f; ++a)
@@ -117,13 +117,14 @@ private:
     const fem::Compliance& compliance_;
     const Eigen::VectorXd& x_;
     const Eigen::VectorXd lambdaNew_;
+    const Eigen::MatrixXd& Waa_;  // the space's, of this linearization
     fem::CholmodSolver& factor_;
     Eigen::Index n_ = 0, m_ = 0;
     std::vector<Eigen::Index> free_;
     std::vector<bool> isFree_;
     Eigen::VectorXd target_;
     double w_ = 1;
-    Eigen::MatrixXd Ha_, Waa_;
+    Eigen::MatrixXd Ha_;
     Eigen::PartialPivLU<Eigen::MatrixXd> WFFlu_;
 };
 
@@ -245,6 +246,22 @@ void CoupledNewton::solveCoupled(Eigen::VectorXd& x, Eigen::VectorXd& lambda, co
         }
         Eigen::VectorXd dLambda = lambdaNew - lambda;
         Eigen::VectorXd dx = z + compliance.Y * dLambda;
+        // The first a = 1, 1/2, ..., 1/512 whose trial (x + a dx, lambda + a dLambda) `accepts`
+        // (given the trial's force residual in rTrial, which becomes the next iteration's r);
+        // 1/2 when none does (round-off, or no descent along an approximate tangent).
+        const auto backtrack = [&](const auto& accepts) {
+            double t = 1;
+            for (int trial = 0; trial < kTrials; ++trial, t *= 0.5) {
+                const Eigen::VectorXd xTrial = x + t * dx, lambdaTrial = lambda + t * dLambda;
+                calcResidual(xTrial, lambdaTrial, rTrial);
+                if (accepts(t, xTrial, lambdaTrial)) {
+                    r.swap(rTrial);
+                    haveResidual = true;
+                    return t;
+                }
+            }
+            return 0.5;
+        };
         // Converging linearly: the exact Jacobian from now on.
         if (!stepper_.hasPotential() && history.size() >= 2 && history.back() > kLinearRate * history[history.size() - 2]) exactJacobian = true;
         double a = 1;
@@ -265,21 +282,12 @@ void CoupledNewton::solveCoupled(Eigen::VectorXd& x, Eigen::VectorXd& lambda, co
                 dx = u.head(x.size());
                 dLambda = u.tail(m);
             }
-            bool accepted = false;
             Eigen::VectorXd simplified;
-            for (int trial = 0; trial < kTrials && !accepted; ++trial, a *= 0.5) {
-                calcResidual(x + a * dx, lambda + a * dLambda, rTrial);
-                linearization.applyStep(linearization.calcRightHandSide(x + a * dx, lambda + a * dLambda, rTrial), simplified);
+            a = backtrack([&](double t, const Eigen::VectorXd& xTrial, const Eigen::VectorXd& lambdaTrial) {
+                linearization.applyStep(linearization.calcRightHandSide(xTrial, lambdaTrial, rTrial), simplified);
                 const double size = simplified.head(x.size()).norm();
-                accepted = std::isfinite(size) && size <= (1 - 0.25 * a) * reference;
-                if (accepted) break;
-            }
-            if (accepted) {
-                r.swap(rTrial);
-                haveResidual = true;
-            } else {
-                a = 0.5;
-            }
+                return std::isfinite(size) && size <= (1 - 0.25 * t) * reference;
+            });
         }
         const double correction = dx.lpNorm<Eigen::Infinity>();
         ++space.newtonIterations;
@@ -289,20 +297,9 @@ void CoupledNewton::solveCoupled(Eigen::VectorXd& x, Eigen::VectorXd& lambda, co
         if (!exactJacobian && std::isfinite(correction) && !history.empty() && correction > history.back() && correction > component.tolerance.get()) {
             const double w = m > 0 ? space.Waa.diagonal().maxCoeff() : 0.0;
             const double merit = calcMerit(x, lambda, r, deltaAPrev, w);
-            bool accepted = false;
-            for (int trial = 0; trial < kTrials && !accepted; ++trial, a *= 0.5) {
-                calcResidual(x + a * dx, lambda + a * dLambda, rTrial);
-                accepted = calcMerit(x + a * dx, lambda + a * dLambda, rTrial, deltaAPrev, w) <= (1 - kArmijo * a) * merit;
-                if (accepted) break;
-            }
-            // The residual of the accepted point is the next iteration's; none decreased the merit
-            // (round-off, or no descent along an approximate tangent): half the step.
-            if (accepted) {
-                r.swap(rTrial);
-                haveResidual = true;
-            } else {
-                a = 0.5;
-            }
+            a = backtrack([&](double t, const Eigen::VectorXd& xTrial, const Eigen::VectorXd& lambdaTrial) {
+                return calcMerit(xTrial, lambdaTrial, rTrial, deltaAPrev, w) <= (1 - kArmijo * t) * merit;
+            });
         }
         x += a * dx;
         lambda += a * dLambda;

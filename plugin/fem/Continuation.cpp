@@ -29,18 +29,22 @@ constexpr double kForcing = 1e-3;
 // unchanged) when the system has no exact product. products: the products taken.
 bool refineOnExactJacobian(NewtonSystem& system, const Eigen::VectorXd& x, const Eigen::VectorXd& G, double tolerance, Eigen::VectorXd& dx,
                            int& products) {
-    Eigen::VectorXd probe;
-    if (!system.applyJacobian(x, dx, probe)) return false;
+    // J dx, which also tells whether the system has the product; then J d = G - J dx from d = 0
+    // (GMRES takes no product for that start) and dx + d.
+    Eigen::VectorXd Jdx;
+    if (!system.applyJacobian(x, dx, Jdx)) return false;
     const LinearOperator jacobian = [&](const Eigen::VectorXd& v, Eigen::VectorXd& out) { system.applyJacobian(x, v, out); };
     const LinearOperator tangent = [&](const Eigen::VectorXd& in, Eigen::VectorXd& out) { system.solveTangent(in, out); };
+    const Eigen::VectorXd miss = G - Jdx;
+    const double norm = G.norm(), missNorm = miss.norm();
+    // ||G - J (dx + d)|| <= max(kForcing ||G||, tolerance / 10)
     GmresSettings settings;
-    const double norm = G.norm();
-    settings.tolerance = norm > 0 ? std::max(kForcing, 0.1 * tolerance / norm) : kForcing;
-    Eigen::VectorXd refined = dx;
-    const GmresResult result = solveGmres(jacobian, tangent, G, refined, settings);
+    settings.tolerance = missNorm > 0 ? std::max(kForcing * norm, 0.1 * tolerance) / missNorm : 0.0;
+    Eigen::VectorXd d;
+    const GmresResult result = solveGmres(jacobian, tangent, miss, d, settings);
     products += result.products + 1;
-    // Not converged within its budget: still the better direction where the residual shrank.
-    if (result.converged || result.relativeResidual < 1) dx.swap(refined);
+    // Not converged within its budget: still the better direction where the residual is below ||G||.
+    if (result.converged || result.relativeResidual * missNorm < norm) dx += d;
     return true;
 }
 }  // namespace

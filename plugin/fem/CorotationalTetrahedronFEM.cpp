@@ -623,10 +623,7 @@ void CorotationalTetrahedronFEM::addForceDerivative(const Eigen::Ref<const Eigen
             // The Polar fallback: its force is the corotated energy's gradient, its Hessian the exact derivative.
             Mat12 Ke;
             calcEnergyElementStiffness(e, F, Ke);
-            Eigen::Matrix<double, 12, 1> ve;
-            for (int a = 0; a < 4; ++a) ve.segment<3>(3 * a) = v.segment<3>(3 * t[a]);
-            const Eigen::Matrix<double, 12, 1> fe = Ke * ve;
-            for (int a = 0; a < 4; ++a) df.segment<3>(3 * t[a]) -= fe.segment<3>(3 * a);
+            subtractElementProduct(t, Ke, v, df);
             continue;
         }
         // dF = sum_a v_a g_a^T, then dP = d/ds P(F + s dF) at s = 0 for P = R(F) sigma(sym(R^T F - I)).

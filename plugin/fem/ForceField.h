@@ -28,6 +28,15 @@ public:
     virtual void addElementMatrix(const Tet& nodes, const Mat12& Ke) = 0;
 };
 
+// df -= K_e v on the element's nodes (v and df: 3n vectors, K_e node-major over `nodes`).
+inline void subtractElementProduct(const Tet& nodes, const Mat12& Ke, const Eigen::Ref<const Eigen::VectorXd>& v,
+                                   Eigen::Ref<Eigen::VectorXd> df) {
+    Eigen::Matrix<double, 12, 1> ve;
+    for (int a = 0; a < 4; ++a) ve.segment<3>(3 * a) = v.segment<3>(3 * nodes[a]);
+    const Eigen::Matrix<double, 12, 1> fe = Ke * ve;
+    for (int a = 0; a < 4; ++a) df.segment<3>(3 * nodes[a]) -= fe.segment<3>(3 * a);
+}
+
 class ForceField {
 public:
     virtual ~ForceField() = default;
@@ -68,12 +77,7 @@ public:
             const Eigen::Ref<const Eigen::VectorXd>& v;
             Eigen::Ref<Eigen::VectorXd>& df;
             Product(const Eigen::Ref<const Eigen::VectorXd>& v_, Eigen::Ref<Eigen::VectorXd>& df_) : v(v_), df(df_) {}
-            void addElementMatrix(const Tet& nodes, const Mat12& Ke) override {
-                Eigen::Matrix<double, 12, 1> ve;
-                for (int a = 0; a < 4; ++a) ve.segment<3>(3 * a) = v.segment<3>(3 * nodes[a]);
-                const Eigen::Matrix<double, 12, 1> fe = Ke * ve;
-                for (int a = 0; a < 4; ++a) df.segment<3>(3 * nodes[a]) -= fe.segment<3>(3 * a);
-            }
+            void addElementMatrix(const Tet& nodes, const Mat12& Ke) override { subtractElementProduct(nodes, Ke, v, df); }
         } product(v, df);
         addNewtonStiffness(x, product);
     }

@@ -22,10 +22,14 @@ GmresResult solveGmres(const LinearOperator& A, const LinearOperator& preconditi
     Eigen::MatrixXd V(n, m + 1);
     Eigen::MatrixXd H = Eigen::MatrixXd::Zero(m + 1, m);
     Eigen::VectorXd cs(m), sn(m), g(m + 1), w, Mw, Au;
-    for (;;) {
-        // The true residual at the start of a cycle.
-        A(u, Au);
-        ++result.products;
+    for (bool first = true;; first = false) {
+        // The true residual at the start of a cycle (from u_0 = 0: b, without a product).
+        if (first && u.isZero(0.0)) {
+            Au.setZero(n);
+        } else {
+            A(u, Au);
+            ++result.products;
+        }
         Eigen::VectorXd r = b - Au;
         const double beta = r.norm();
         result.relativeResidual = beta / bNorm;

@@ -27,11 +27,12 @@ struct GmresSettings {
 
 struct GmresResult {
     bool converged = false;
-    int products = 0;              // products with A, including the one for r_0
+    int products = 0;              // products with A, including the one for r_0 (none from u_0 = 0)
     double relativeResidual = 0;   // ||b - A u|| / ||b|| at the end (true residual)
 };
 
-// u holds u_0 on entry (often M^-1 b: the preconditioner's own solution), the solution on return.
+// u holds u_0 on entry (often M^-1 b: the preconditioner's own solution; empty or zero: 0, whose
+// residual b costs no product), the solution on return.
 // Throws std::invalid_argument on a negative tolerance, restart < 1 or maxProducts < 1.
 GmresResult solveGmres(const LinearOperator& A, const LinearOperator& preconditioner, const Eigen::VectorXd& b, Eigen::VectorXd& u,
                        const GmresSettings& settings);

@@ -83,6 +83,22 @@ TEST(Gmres, APreconditionerCloseToTheInverseConvergesInFewProducts) {
     EXPECT_EQ(solveGmres(A, byS, sys.b, atSolution, settings).products, 1);
 }
 
+TEST(Gmres, AZeroStartTakesNoProductForItsResidual) {
+    // A = 2 I: from u_0 = 0 one Krylov vector solves it, then one product checks the residual.
+    int products = 0;
+    const LinearOperator A = [&](const Eigen::VectorXd& v, Eigen::VectorXd& out) {
+        ++products;
+        out = 2 * v;
+    };
+    const LinearOperator none = [](const Eigen::VectorXd& v, Eigen::VectorXd& out) { out = v; };
+    Eigen::VectorXd u = Eigen::VectorXd::Zero(4);
+    const GmresResult result = solveGmres(A, none, Eigen::Vector4d(1, 2, 3, 4), u, GmresSettings());
+    EXPECT_TRUE(result.converged);
+    EXPECT_EQ(result.products, 2);
+    EXPECT_EQ(products, 2);
+    EXPECT_LT((u - Eigen::Vector4d(0.5, 1, 1.5, 2)).norm(), 1e-14);
+}
+
 TEST(Gmres, RejectsBadSettings) {
     const LinearOperator id = [](const Eigen::VectorXd& v, Eigen::VectorXd& out) { out = v; };
     Eigen::VectorXd u;
