@@ -33,6 +33,9 @@ Compliance calcCompliance(CholmodSolver& factor, const Eigen::MatrixXd& Ha, cons
     // W_aa and W_ea from Y.
     c.Y = solved.leftCols(m);
     c.Waa = Ha * c.Y;
+    // Symmetric in exact arithmetic (H K^-1 H^T, the Woodbury term too); near a limit point, where K
+    // is nearly singular, round-off alone made it fail the QP's symmetry check (1e-8 relative).
+    c.Waa = 0.5 * (c.Waa + c.Waa.transpose()).eval();
     c.Wea = He * c.Y;
     if (residual) c.z = solved.col(m);
     return c;
