@@ -3,6 +3,7 @@
 #include "core/Scene.h"
 #include "softbody/MechanicalObject.h"
 
+#include <cstdio>
 #include <limits>
 #include <optional>
 #include <stdexcept>
@@ -33,6 +34,28 @@ void CableBase::init(Scene& scene) {
         Segment s = findShortestSegment(rest);
         fail(s.fromPullPoint ? static_cast<const AttributeBase&>(pullPoint) : indices, "zero-length cable segment at rest: " + s.text);
     }
+    restSegments_.clear();
+    if (hasPullPoint.get()) restSegments_.push_back((rest[0] - pullPoint.get()).norm());
+    for (size_t k = 0; k + 1 < rest.size(); ++k) restSegments_.push_back((rest[k + 1] - rest[k]).norm());
+}
+
+std::string CableBase::describeCollapsedSegment(const Eigen::VectorXd& x, double fraction) const {
+    std::vector<Vec3> p;
+    cablePoints(x, p);
+    const bool pull = hasPullPoint.get();
+    const std::string of = " of " + points_.getPointsObject().describe();
+    for (size_t s = 0; s < restSegments_.size(); ++s) {
+        // Segment s joins the pull point and point 0 (pull, s = 0), or points k and k + 1.
+        const size_t k = pull ? s - 1 : s;
+        const double length = pull && s == 0 ? (p[0] - pullPoint.get()).norm() : (p[k + 1] - p[k]).norm();
+        if (length >= fraction * restSegments_[s]) continue;
+        const std::string ends = pull && s == 0 ? "the pull point and point " + std::to_string(selected_[0])
+                                                : "points " + std::to_string(selected_[k]) + " and " + std::to_string(selected_[k + 1]);
+        char lengths[64];
+        std::snprintf(lengths, sizeof lengths, " are %.2g mm apart, %.3g mm at rest", length, restSegments_[s]);
+        return ends + of + lengths;
+    }
+    return "";
 }
 
 CableBase::Segment CableBase::findShortestSegment(const std::vector<Vec3>& p) const {

@@ -56,6 +56,12 @@ public:
     void calcGeometricStiffness(const Eigen::VectorXd& x, double tension, Eigen::Ref<Eigen::MatrixXd> J,
                                 Eigen::Ref<Eigen::MatrixXd> G) const;
     int getCablePointCount() const { return static_cast<int>(selected_.size()); }
+    // The first segment shorter than `fraction` of its rest length at x, described ("points 3 and 4
+    // of MechanicalObject 'points' are 0.04 mm apart, 6 mm at rest"), or "" when none is. A segment
+    // that short is material between two via points compressed almost to nothing along the cable:
+    // the tension pulls the points through each other, where the segment's direction and so the
+    // cable's force flip (the SoftRobots Trunk's short cables pulled 30 mm).
+    std::string describeCollapsedSegment(const Eigen::VectorXd& x, double fraction) const;
     // The limits above for the actuation problem (fem/Actuation.h).
     fem::ActuatorLimits getLimits() const {
         return {minForce.get(), maxForce.get(), -maxNegativeDisp.get(), maxPositiveDisp.get(), maxDispVariation.get()};
@@ -78,6 +84,7 @@ private:
     std::vector<int> selected_;
     std::unique_ptr<fem::CableGeometry> geometry_;
     double restLength_ = 0;
+    std::vector<double> restSegments_;  // segment lengths at rest, in cable order (the pull segment first, if any)
 };
 
 }  // namespace soro

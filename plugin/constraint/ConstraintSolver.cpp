@@ -173,7 +173,14 @@ public:
         } else if (quasiStatic_) {
             // Quasi-static: Newton on the coupled problem f_ext + f(x) + H(x)^T lambda = 0 with the
             // actuator conditions (CoupledNewton.h).
-            CoupledNewton(step_, *quasiStatic_).solveWithContinuation(x, lambda, constraints.deltaA, sample);
+            try {
+                CoupledNewton(step_, *quasiStatic_).solveWithContinuation(x, lambda, constraints.deltaA, sample);
+            } catch (const StepFailure& failure) {
+                // x: the last converged piece. A collapsed cable segment is a likely cause: say so.
+                const std::string collapsed = describeCollapsedSegments(x, lambda);
+                if (collapsed.empty()) throw;
+                throw StepFailure(std::string(failure.what()) + "; " + collapsed + kCollapsedConsequence);
+            }
             space.stability = -1;
             if (component_.getStabilityCheck() == ConstraintSolver::StabilityCheck::Every) checkStability(x, lambda);
         } else if (reuse_) {
@@ -204,6 +211,7 @@ public:
         constraints.lambda = lambda;
         constraints.deltaA = space.deltaA;
         space.timing.total = msSince(start) - checkMs;
+        if (sample.index > 0) warnOfCollapsedSegments(x, lambda, sample);
     }
 
     // stabilityCheck="end": the equilibrium of the last sample, reported on stderr.
@@ -225,6 +233,39 @@ public:
     void setQuiet(bool quiet) { quiet_ = quiet; }
 
 private:
+    // Cable segments shorter than this fraction of their rest length (CableBase::describeCollapsedSegment).
+    static constexpr double kCollapsedFraction = 0.05;
+    static constexpr const char* kCollapsedConsequence =
+        ": the tension pulls them through each other (the material between them compressed by more than 95 % along the cable), "
+        "where the cable's direction and force flip, so the robot cannot settle there (docs/constraints.md)";
+    // The collapsed segments of the cables with a tension (lambda != 0: a slack cable's force does not
+    // flip) at x, "CableConstraint '/Trunk/S2/cable': points ... at rest" joined by "; ".
+    std::string describeCollapsedSegments(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda) const {
+        std::string text;
+        const std::vector<const CableBase*>& cables = component_.getActuators();
+        for (size_t i = 0; i < cables.size(); ++i) {
+            if (lambda[static_cast<Eigen::Index>(i)] == 0) continue;
+            const std::string segment = cables[i]->describeCollapsedSegment(x, kCollapsedFraction);
+            if (!segment.empty()) text += (text.empty() ? "" : "; ") + cables[i]->getClassName() + " '" + cables[i]->getPath() + "': " + segment;
+        }
+        return text;
+    }
+    // A warning on stderr the first time a cable with a tension has a collapsed segment in this run
+    // (the run goes on, as SOFA's would; its results past there are the cable model's artefact).
+    void warnOfCollapsedSegments(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda, const SampleInfo& sample) {
+        const std::vector<const CableBase*>& cables = component_.getActuators();
+        collapsedWarned_.resize(cables.size(), false);
+        for (size_t i = 0; i < cables.size(); ++i) {
+            if (collapsedWarned_[i] || lambda[static_cast<Eigen::Index>(i)] == 0) continue;
+            const std::string segment = cables[i]->describeCollapsedSegment(x, kCollapsedFraction);
+            if (segment.empty()) continue;
+            collapsedWarned_[i] = true;
+            if (!quiet_)
+                std::fprintf(stderr, "%s: warning: at sample %ld (t = %g s), %s '%s': %s%s\n", component_.describe().c_str(), sample.index,
+                             sample.time, cables[i]->getClassName().c_str(), cables[i]->getPath().c_str(), segment.c_str(), kCollapsedConsequence);
+        }
+    }
+    std::vector<bool> collapsedWarned_;
     // Whether the equilibrium (x, lambda) is stable: the held cables are those with a displacement
     // target and a tension inside its bounds (their length is held); every taut or pushing cable
     // adds its geometric stiffness lambda d2L/dx2 = J^T G J, G = V diag(g) V^T, as U = J^T V, d = g.

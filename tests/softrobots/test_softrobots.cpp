@@ -119,7 +119,9 @@ TEST(SoftRobotsTrunk, DynamicRunSettlesOffItsPlaneOfSymmetryWithL0At20mm) {
     // soro's run, the tutorial's solvers, 15 s: it settles (the tip moves less than 0.05 mm over
     // its last second) with the tip 5 mm or more off that plane, and every cable within its stroke.
     SKIP_WITHOUT("softrobots-trunk/trunk.vtk");
+    testing::internal::CaptureStderr();
     RobotRun run("trunk_dynamic.xml", "Trunk/constraints", 1500);
+    EXPECT_EQ(testing::internal::GetCapturedStderr().find("pulls them through each other"), std::string::npos) << "no cable segment collapses";
     const ConstraintSpace& s = run.last();
     std::printf("trunk: tip %s after %zu samples (moving %.3g mm over the last second), L0 delta %.4f mm, tensions %s mN\n",
                 format(s.deltaE).c_str(), run.samples.size() - 1, run.effectorMotionOverLast(100), s.deltaA[0], format(s.lambda).c_str());
@@ -127,6 +129,20 @@ TEST(SoftRobotsTrunk, DynamicRunSettlesOffItsPlaneOfSymmetryWithL0At20mm) {
     EXPECT_GT(std::abs(s.deltaE[0]), 5.0);
     EXPECT_NEAR(s.deltaA[0], 20, 1e-3);
     for (Eigen::Index i = 0; i < s.lambda.size(); ++i) EXPECT_GE(s.lambda[i], -1e-9) << i;  // one-sided cables
+}
+
+TEST(SoftRobotsTrunk, PullingS2By30mmWithL1At10mmCollapsesS2sViaPointPair) {
+    // S2 (a short cable) shortened 30 mm and L1 10 mm, 1 mm per sample: the tension pulls S2's via
+    // points 3 and 4 (a pair 6 mm apart on the trunk's axis) into each other within 0.2 s, where
+    // the cable force flips (docs/constraints.md): the run warns, naming the cable and the points.
+    SKIP_WITHOUT("softrobots-trunk/trunk.vtk");
+    testing::internal::CaptureStderr();
+    RobotRun run("trunk_dynamic.xml", "Trunk/constraints", 25, {{"pullL0.value", "0"}, {"pullS2.value", "30"}, {"pullL1.value", "10"}});
+    const std::string warnings = testing::internal::GetCapturedStderr();
+    EXPECT_NE(warnings.find("CableConstraint '/Trunk/S2/cable': points 3 and 4 of MechanicalObject 'points' are "), std::string::npos)
+        << warnings;
+    EXPECT_NE(warnings.find("mm apart, 6 mm at rest: the tension pulls them through each other"), std::string::npos) << warnings;
+    EXPECT_GT(run.last().lambda[6], 0) << "S2 is taut";
 }
 
 }  // namespace
