@@ -25,6 +25,7 @@ packages=(
   libassimp-dev libpugixml-dev zlib1g-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib
   libqhull-dev openmpi-bin libopenmpi-dev
+  python3-dev pybind11-dev python3-numpy python3-pytest
   clang libclang-rt-14-dev llvm
 )
 missing=()

@@ -8,6 +8,7 @@
 #   mesh/       mesh readers (Gmsh, VTK legacy, VTK XML, surface meshes via assimp)  [numerics]
 #   fem/        tetrahedral force fields and the CHOLMOD sparse solver                 [numerics]
 #   app/        the `soro` command
+#   python/     the `soro` Python package (pybind11)
 add_library(soro SHARED)
 add_library(soro::soro ALIAS soro)
 set_target_properties(soro PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
@@ -51,6 +52,7 @@ endforeach()
 target_sources(soro PRIVATE registerBuiltinComponents.cpp)
 
 add_subdirectory(app)
+add_subdirectory(python)
 
 # Install tree with an exported CMake config so that plugins can `find_package(soro)`.
 include(GNUInstallDirs)

@@ -1,0 +1,196 @@
+// soro's Python extension module `soro._soro` (the package is plugin/python/soro; docs/python.md):
+// loading scenes with the CLI's diagnostics, running them, and the state of their soft bodies as
+// numpy arrays. The GIL is released while soro computes.
+#include "constraint/ConstraintSolver.h"
+#include "core/Scene.h"
+#include "softbody/MechanicalObject.h"
+#include "solver/Simulation.h"
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <filesystem>
+#include <optional>
+
+namespace py = pybind11;
+
+namespace {
+
+// soro.SceneError (defined in soro/__init__.py): raised with the diagnostics of a scene that does
+// not load; its fields are those of the first error.
+[[noreturn]] void raiseSceneError(const soro::SceneError& e) {
+    const py::object type = py::module_::import("soro").attr("SceneError");
+    py::list diagnostics;
+    for (const soro::Diagnostic& d : e.diagnostics()) diagnostics.append(d.str());
+    const soro::Diagnostic* first = nullptr;
+    for (const soro::Diagnostic& d : e.diagnostics())
+        if (!first && d.severity == soro::Diagnostic::Severity::Error) first = &d;
+    py::object error = first ? type(first->str(), first->location.file, first->location.line, first->location.column, first->message, diagnostics)
+                             : type(std::string(e.what()), "", 0, 0, std::string(e.what()), diagnostics);
+    PyErr_SetObject(type.ptr(), error.ptr());
+    throw py::error_already_set();
+}
+
+// The MechanicalObject at `path` of the scene ("Trunk/dofs"), or a KeyError / TypeError naming it.
+const soro::MechanicalObject& findMechanicalObject(const soro::Scene& scene, const std::string& path) {
+    const soro::Component* component = scene.findComponent(path);
+    if (!component) throw py::key_error("no component '" + path + "' in scene '" + scene.getName() + "'");
+    const auto* object = dynamic_cast<const soro::MechanicalObject*>(component);
+    if (!object) throw py::type_error("'" + path + "' is a " + component->getClassName() + ", not a MechanicalObject");
+    return *object;
+}
+
+// A 3n vector as an (n, 3) float64 array (a copy: the State changes at every sample).
+py::array_t<double> asPoints(const Eigen::VectorXd& values) {
+    const py::ssize_t n = values.size() / 3;
+    py::array_t<double> out({n, py::ssize_t{3}});
+    std::copy(values.data(), values.data() + values.size(), out.mutable_data());
+    return out;
+}
+
+// An Eigen matrix or vector as a float64 array (a copy).
+py::array_t<double> asArray(const Eigen::MatrixXd& values) {
+    py::array_t<double> out({static_cast<py::ssize_t>(values.rows()), static_cast<py::ssize_t>(values.cols())});
+    for (Eigen::Index i = 0; i < values.rows(); ++i)
+        for (Eigen::Index j = 0; j < values.cols(); ++j) out.mutable_at(i, j) = values(i, j);
+    return out;
+}
+py::array_t<double> asArray(const Eigen::VectorXd& values) {
+    py::array_t<double> out(static_cast<py::ssize_t>(values.size()));
+    std::copy(values.data(), values.data() + values.size(), out.mutable_data());
+    return out;
+}
+
+// A Simulation with the Scene it runs (kept alive by the Python Scene object it was made from).
+class PySimulation {
+public:
+    explicit PySimulation(soro::Scene& scene) : scene_(scene), simulation_(scene) {}
+
+    py::dict run(std::optional<double> duration, std::optional<long> samples, std::optional<std::string> output, bool quiet) {
+        if (duration && !(std::isfinite(*duration) && *duration > 0))
+            throw py::value_error("run: duration must be a positive number of seconds, got " + soro::formatValue(*duration));
+        if (samples && *samples < 1) throw py::value_error("run: samples must be at least 1, got " + std::to_string(*samples));
+        if (duration && samples) throw py::value_error("run: give duration or samples, not both");
+        soro::RunOptions options;
+        options.duration = duration;
+        options.samples = samples;
+        if (!duration && !samples) options.duration = 1.0;  // as `soro run`
+        options.outputDirectory = output ? *output : (std::filesystem::path("soro-out") / scene_.getName()).string();
+        options.quiet = quiet;
+        soro::RunSummary summary;
+        {
+            py::gil_scoped_release release;
+            summary = simulation_.run(options);  // soro::RuntimeError -> soro.RunError (registered below)
+        }
+        py::dict result;
+        result["samples"] = summary.samples;
+        result["simulated_time"] = summary.simulatedTime;
+        result["wall_seconds"] = summary.wallSeconds;
+        result["output"] = options.outputDirectory;
+        return result;
+    }
+    void reset() { simulation_.reset(); }
+    double getTime() const { return simulation_.getState().getTime(); }
+    long getSample() const { return std::lround(getTime() / scene_.getSamplePeriod()); }
+    py::array_t<double> positions(const std::string& path) const {
+        return asPoints(findMechanicalObject(scene_, path).getState(simulation_.getState()).x);
+    }
+    py::array_t<double> velocities(const std::string& path) const {
+        return asPoints(findMechanicalObject(scene_, path).getState(simulation_.getState()).v);
+    }
+
+    // The constraint space of the ConstraintSolver at path at the last sample of the current or
+    // last run (ConstraintSpace.h), as arrays.
+    py::dict constraintSpace(const std::string& path) const {
+        const soro::Component* component = scene_.findComponent(path);
+        if (!component) throw py::key_error("no component '" + path + "' in scene '" + scene_.getName() + "'");
+        if (!dynamic_cast<const soro::ConstraintSolver*>(component))
+            throw py::type_error("'" + path + "' is a " + component->getClassName() + ", not a ConstraintSolver");
+        const auto* task = dynamic_cast<const soro::ConstraintSolverTask*>(simulation_.findTask(*component));
+        if (!task) throw py::value_error(component->describe() + " has no constraint space yet: it is computed by run()");
+        const soro::ConstraintSpace& c = task->getConstraintSpace();
+        py::dict d;
+        d["sample"] = c.sample;
+        d["time"] = c.time;
+        py::list actuators;
+        for (const soro::CableBase* a : c.actuators) actuators.append(a->getPath());
+        d["actuators"] = actuators;
+        d["W_aa"] = asArray(c.Waa);
+        d["W_ea"] = asArray(c.Wea);
+        d["delta_a_free"] = asArray(c.deltaAFree);
+        d["delta_e_free"] = asArray(c.deltaEFree);
+        d["delta_a"] = asArray(c.deltaA);
+        d["delta_e"] = asArray(c.deltaE);
+        d["lambda"] = asArray(c.lambda);
+        d["cable_length"] = asArray(c.cableLength);
+        d["effector_goal"] = asArray(c.effectorGoal);
+        d["saturated"] = c.saturated;
+        d["stability"] = c.stability;
+        return d;
+    }
+
+private:
+    soro::Scene& scene_;
+    soro::Simulation simulation_;
+};
+
+std::unique_ptr<soro::Scene> load(const std::string& path, const std::optional<py::dict>& set, const std::vector<std::string>& plugins) {
+    soro::SceneOptions options;
+    options.pluginDirectories = plugins;
+    if (set) {
+        for (const auto& [key, value] : *set) {
+            if (!py::isinstance<py::str>(key)) throw py::type_error("load: the keys of set are attribute paths (str), e.g. 'Robot/fem.youngModulus'");
+            // Numbers and sequences of numbers as the XML would spell them.
+            std::string text;
+            if (py::isinstance<py::str>(value)) text = value.cast<std::string>();
+            else if (py::isinstance<py::sequence>(value)) {
+                for (const py::handle item : value.cast<py::sequence>()) text += (text.empty() ? "" : " ") + py::str(item).cast<std::string>();
+            } else text = py::str(value).cast<std::string>();
+            // Diagnostics about it point at "set['PATH']" (the CLI's: "--set PATH=VALUE").
+            const std::string name = key.cast<std::string>();
+            const soro::SourceLocation where{"set['" + name + "']", 0, 0};
+            options.overrides.push_back({name, text, where, where});
+        }
+    }
+    try {
+        py::gil_scoped_release release;
+        return soro::Scene::loadFile(path, options);
+    } catch (const soro::SceneError& e) {
+        py::gil_scoped_acquire acquire;
+        raiseSceneError(e);
+    }
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_soro, m) {
+    m.doc() = "soro: soft-robot simulation and control with real-time FEM (docs/python.md)";
+    py::register_exception<soro::RuntimeError>(m, "RunError", PyExc_RuntimeError);
+
+    py::class_<soro::Scene>(m, "Scene", "A loaded scene (soro.load)")
+        .def_property_readonly("name", &soro::Scene::getName, "The scene's name (its file's stem)")
+        .def_property_readonly("dt", &soro::Scene::getSamplePeriod, "The sample period (s)");
+
+    m.def("load", &load, py::arg("path"), py::arg("set") = py::none(), py::arg("plugins") = std::vector<std::string>{},
+          "Loads a scene file; set={'Robot/fem.youngModulus': 150, ...} overrides attributes as `soro run --set` does; "
+          "plugins: directories searched for RequiredPlugin libraries. Raises soro.SceneError.");
+
+    py::class_<PySimulation>(m, "Simulation", "Runs a scene (as `soro run`)")
+        .def(py::init<soro::Scene&>(), py::arg("scene"), py::keep_alive<1, 2>())
+        .def("run", &PySimulation::run, py::arg("duration") = py::none(), py::arg("samples") = py::none(), py::arg("output") = py::none(),
+             py::arg("quiet") = true,
+             "Runs from the current state for a duration (s) or a number of samples (default: 1 s, as `soro run`), writing the "
+             "scene's outputs into output (default soro-out/<scene name>). Raises soro.RunError when a sample fails (the last "
+             "good state is written, and is the simulation's state).")
+        .def("reset", &PySimulation::reset, "Back to the scene's initial state (time 0)")
+        .def_property_readonly("time", &PySimulation::getTime, "Simulated time (s)")
+        .def_property_readonly("sample", &PySimulation::getSample, "Index of the current sample (0: the initial state)")
+        .def("positions", &PySimulation::positions, py::arg("path"), "Node positions (n x 3, mm) of the MechanicalObject at path")
+        .def("velocities", &PySimulation::velocities, py::arg("path"), "Node velocities (n x 3, mm/s) of the MechanicalObject at path")
+        .def("constraint_space", &PySimulation::constraintSpace, py::arg("path"),
+             "The constraint space of the ConstraintSolver at path at the last sample run: W_aa (m x m, mm/mN), W_ea (e x m), "
+             "delta_a_free, delta_e_free, delta_a (mm), delta_e (mm), lambda (mN), cable_length (mm), effector_goal, saturated, "
+             "stability, sample, time, actuators (paths)");
+}

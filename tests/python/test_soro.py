@@ -1,0 +1,133 @@
+"""The soro Python package (docs/python.md): loading with the CLI's diagnostics, runs that write
+what `soro run` writes, the state as numpy arrays, and clear exceptions for bad input."""
+import os
+import pathlib
+import subprocess
+
+import numpy as np
+import pytest
+
+import soro
+
+SORO_BIN = os.environ.get("SORO_BIN", "soro")
+
+# A small dynamic cantilever (GridMesh, corotational, a tip load) with a WriteState.
+BEAM = """<Node name="root" gravity="0 0 0" dt="0.01">
+    <Node name="Beam">
+        <GridMesh name="grid" max="40 10 10" n="4 1 1"/>
+        <MeshTopology name="topology" src="@grid"/>
+        <MechanicalObject name="dofs" src="@grid"/>
+        <TetrahedronFEMForceField name="fem" method="large" youngModulus="150" poissonRatio="0.45"/>
+        <UniformMass name="mass" totalMass="0.004"/>
+        <BoxROI name="clamp" box="-1 -1 -1 0.001 11 11"/>
+        <FixedConstraint name="fixed" indices="@clamp.indices"/>
+        <BoxROI name="tip" box="39.999 -1 -1 41 11 11"/>
+        <ConstantForceField name="load" indices="@tip.indices" totalForce="0 0 -5"/>
+        <EulerImplicitSolver name="solver" rayleighMass="0.1" rayleighStiffness="0.01"/>
+        <WriteState name="state" filename="state.csv"/>
+    </Node>
+</Node>
+"""
+
+
+@pytest.fixture
+def beam(tmp_path):
+    path = tmp_path / "beam.xml"
+    path.write_text(BEAM)
+    return path
+
+
+def test_a_python_run_writes_what_soro_run_writes(beam, tmp_path):
+    # The same scene, overrides and samples: byte-identical output files.
+    cli = tmp_path / "cli"
+    subprocess.run([SORO_BIN, "run", str(beam), "--samples", "30", "--set", "Beam/fem.youngModulus=120",
+                    "--output", str(cli), "--quiet"], check=True)
+    sim = soro.Simulation(soro.load(str(beam), set={"Beam/fem.youngModulus": 120}))
+    summary = sim.run(samples=30, output=str(tmp_path / "py"))
+    assert summary["samples"] == 30
+    assert (tmp_path / "py" / "state.csv").read_bytes() == (cli / "state.csv").read_bytes()
+
+
+def test_time_sample_reset_and_the_state_as_arrays(beam, tmp_path):
+    scene = soro.load(str(beam))
+    assert scene.name == "beam" and scene.dt == 0.01
+    sim = soro.Simulation(scene)
+    rest = sim.positions("Beam/dofs")
+    assert rest.shape == ((4 + 1) * (1 + 1) * (1 + 1), 3) and rest.dtype == np.float64
+    assert sim.time == 0 and sim.sample == 0
+    sim.run(samples=25, output=str(tmp_path / "out"))
+    assert sim.sample == 25 and sim.time == pytest.approx(0.25)
+    # The arrays are the last row block of the WriteState file (its own record of the state).
+    rows = np.loadtxt(tmp_path / "out" / "state.csv", delimiter=",", skiprows=1)
+    last = rows[rows[:, 0] == 25]
+    np.testing.assert_array_equal(sim.positions("Beam/dofs"), last[:, 3:6])
+    assert sim.positions("Beam/dofs")[:, 2].min() < -0.1  # the tip went down
+    assert np.abs(sim.velocities("Beam/dofs")).max() > 0
+    sim.reset()
+    assert sim.time == 0
+    np.testing.assert_array_equal(sim.positions("Beam/dofs"), rest)
+
+
+def test_scene_errors_carry_the_file_line_and_column_of_soro_check(beam):
+    # A misspelt attribute: the exception's fields are those of the CLI's first line.
+    bad = beam.with_name("bad.xml")
+    bad.write_text(BEAM.replace('youngModulus="150"', 'youngModulos="150"'))
+    cli = subprocess.run([SORO_BIN, "check", str(bad)], capture_output=True, text=True)
+    assert cli.returncode == 2
+    with pytest.raises(soro.SceneError) as caught:
+        soro.load(str(bad))
+    e = caught.value
+    assert cli.stderr.splitlines()[0] == f"{e.file}:{e.line}:{e.column}: error: {e.message}"
+    assert e.file == str(bad) and e.line == 6 and "youngModulos" in e.message
+    assert e.diagnostics[0] == str(e)
+
+
+def test_bad_overrides_and_paths_raise_clear_exceptions(beam, tmp_path):
+    with pytest.raises(soro.SceneError, match=r"attribute 'youngModulus': expected a number, got 'abc'") as caught:
+        soro.load(str(beam), set={"Beam/fem.youngModulus": "abc"})
+    assert caught.value.file == "set['Beam/fem.youngModulus']"
+    with pytest.raises(soro.SceneError, match="no such file|not found"):
+        soro.load(str(tmp_path / "missing.xml"))
+    with pytest.raises(TypeError, match="attribute paths"):
+        soro.load(str(beam), set={3: "1"})
+    sim = soro.Simulation(soro.load(str(beam)))
+    with pytest.raises(KeyError, match="no component 'Beam/nope'"):
+        sim.positions("Beam/nope")
+    with pytest.raises(TypeError, match="is a TetrahedronFEMForceField, not a MechanicalObject"):
+        sim.positions("Beam/fem")
+    for bad in ({"samples": 0}, {"duration": float("nan")}, {"duration": 1.0, "samples": 3}):
+        with pytest.raises(ValueError):
+            sim.run(output=str(tmp_path / "out"), **bad)
+
+
+def test_a_failing_sample_raises_run_error_with_the_cli_message(beam, tmp_path):
+    # A linear beam under a load far beyond what it can carry: an element inverts.
+    scene = soro.load(str(beam), set={"Beam/fem.method": "small", "Beam/load.totalForce": "0 0 -1e6"})
+    sim = soro.Simulation(scene)
+    with pytest.raises(soro.RunError, match=r"is inverted in the solved state.*last good state \(sample \d+"):
+        sim.run(samples=20, output=str(tmp_path / "out"))
+    assert isinstance(soro.RunError("x"), RuntimeError)
+
+
+def test_the_constraint_space_is_what_the_constraint_monitor_records(tmp_path):
+    # The soro Diamond (scenes/diamond/diamond_effector.xml: four cables, an effector, a
+    # ConstraintMonitor): the arrays at the last sample against the monitor's JSON line for it.
+    import json
+
+    scene = soro.load(str(pathlib.Path(os.environ["SORO_SOURCE_DIR"]) / "scenes" / "diamond" / "diamond_effector.xml"))
+    sim = soro.Simulation(scene)
+    with pytest.raises(ValueError, match="has no constraint space yet"):
+        sim.constraint_space("Diamond/constraints")
+    with pytest.raises(TypeError, match="not a ConstraintSolver"):
+        sim.constraint_space("Diamond/dofs")
+    sim.run(samples=5, output=str(tmp_path / "out"))
+    c = sim.constraint_space("Diamond/constraints")
+    record = [json.loads(line) for line in open(tmp_path / "out" / "constraints.jsonl")][-1]
+    assert c["sample"] == record["sample"] == 5
+    assert [path.rsplit("/", 1)[1] for path in c["actuators"]] == list(record["actuators"])  # the monitor: names where unique
+    np.testing.assert_array_equal(c["W_aa"], np.array(record["W_aa"]))
+    np.testing.assert_array_equal(c["W_ea"], np.array(record["W_ea"]))
+    np.testing.assert_array_equal(c["lambda"], [a["lambda"] for a in record["actuators"].values()])
+    np.testing.assert_array_equal(c["delta_a"], [a["delta"] for a in record["actuators"].values()])
+    np.testing.assert_array_equal(c["cable_length"], [a["length"] for a in record["actuators"].values()])
+    np.testing.assert_array_equal(c["delta_e"], np.concatenate([np.array(v) for v in record["effectors"].values()]))
