@@ -2,6 +2,7 @@
 // loading scenes with the CLI's diagnostics, running them, and the state of their soft bodies as
 // numpy arrays. The GIL is released while soro computes.
 #include "constraint/ConstraintSolver.h"
+#include "constraint/JacobianAnalysis.h"
 #include "core/Scene.h"
 #include "softbody/MechanicalObject.h"
 #include "solver/Simulation.h"
@@ -12,6 +13,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <optional>
 
 namespace py = pybind11;
@@ -79,6 +81,15 @@ public:
         if (!duration && !samples) options.duration = 1.0;  // as `soro run`
         options.outputDirectory = output ? *output : (std::filesystem::path("soro-out") / scene_.getName()).string();
         options.quiet = quiet;
+        // The commands set from Python, given to their solvers before the first sample.
+        options.onStart = [this](soro::Simulation& simulation) {
+            for (const auto& [cable, command] : commands_) {
+                const auto [solver, index] = findSolverOf(*cable);
+                auto* task = dynamic_cast<soro::ConstraintSolverTask*>(simulation.findTask(*solver));
+                if (!task) throw std::runtime_error(solver->describe() + " has no sample task in this run");
+                task->setCommand(index, command);
+            }
+        };
         soro::RunSummary summary;
         {
             py::gil_scoped_release release;
@@ -100,6 +111,27 @@ public:
     py::array_t<double> velocities(const std::string& path) const {
         return asPoints(findMechanicalObject(scene_, path).getState(simulation_.getState()).v);
     }
+
+    // The command of the cable at path for the next runs (until changed): a displacement target
+    // (shortening, mm) or a force (tension, mN), as the cable's value/valueType attributes would.
+    void setCommand(const std::string& path, std::optional<double> displacement, std::optional<double> force) {
+        const soro::Component* component = scene_.findComponent(path);
+        if (!component) throw py::key_error("no component '" + path + "' in scene '" + scene_.getName() + "'");
+        const auto* cable = dynamic_cast<const soro::CableBase*>(component);
+        if (!cable) throw py::type_error("'" + path + "' is a " + component->getClassName() + ", not a CableConstraint or CableActuator");
+        if (displacement.has_value() == force.has_value())
+            throw py::value_error("set_command: give displacement (mm) or force (mN) for " + cable->describe() + ", exactly one");
+        const double value = displacement ? *displacement : *force;
+        if (!std::isfinite(value))
+            throw py::value_error("set_command: the " + std::string(displacement ? "displacement" : "force") + " for " + cable->describe() +
+                                  " is not finite (" + soro::formatValue(value) + ")");
+        findSolverOf(*cable);  // a cable driven by no ConstraintSolver: an error now, not at the run
+        soro::ActuatorCommand command;
+        command.kind = displacement ? soro::ActuatorCommand::Kind::Displacement : soro::ActuatorCommand::Kind::Force;
+        command.value = value;
+        commands_[cable] = command;
+    }
+    void clearCommands() { commands_.clear(); }
 
     // The constraint space of the ConstraintSolver at path at the last sample of the current or
     // last run (ConstraintSpace.h), as arrays.
@@ -127,13 +159,32 @@ public:
         d["cable_length"] = asArray(c.cableLength);
         d["effector_goal"] = asArray(c.effectorGoal);
         d["saturated"] = c.saturated;
+        // The Jacobian J = W_ea W_aa^+ (Eq. 12) and singular values, as the ConstraintMonitor reports them.
+        if (c.Wea.size() > 0 && c.Waa.size() > 0) {
+            const soro::JacobianReport report = soro::analyzeJacobian(c.Wea, c.Waa);
+            d["J"] = asArray(report.J);
+            d["singular_values_W_ea"] = asArray(report.Wea.singularValues);
+            d["singular_values_J"] = asArray(report.Jac.singularValues);
+        }
         d["stability"] = c.stability;
         return d;
     }
 
 private:
+    // The ConstraintSolver driving `cable`, and the cable's index among its actuators.
+    std::pair<const soro::ConstraintSolver*, int> findSolverOf(const soro::CableBase& cable) const {
+        for (const soro::Component* c : scene_.getComponents())
+            if (const auto* solver = dynamic_cast<const soro::ConstraintSolver*>(c)) {
+                const std::vector<const soro::CableBase*>& actuators = solver->getActuators();
+                for (size_t i = 0; i < actuators.size(); ++i)
+                    if (actuators[i] == &cable) return {solver, static_cast<int>(i)};
+            }
+        throw py::value_error(cable.describe() + " is driven by no ConstraintSolver");
+    }
+
     soro::Scene& scene_;
     soro::Simulation simulation_;
+    std::map<const soro::CableBase*, soro::ActuatorCommand> commands_;
 };
 
 std::unique_ptr<soro::Scene> load(const std::string& path, const std::optional<py::dict>& set, const std::vector<std::string>& plugins) {
@@ -189,8 +240,14 @@ PYBIND11_MODULE(_soro, m) {
         .def_property_readonly("sample", &PySimulation::getSample, "Index of the current sample (0: the initial state)")
         .def("positions", &PySimulation::positions, py::arg("path"), "Node positions (n x 3, mm) of the MechanicalObject at path")
         .def("velocities", &PySimulation::velocities, py::arg("path"), "Node velocities (n x 3, mm/s) of the MechanicalObject at path")
+        .def("set_command", &PySimulation::setCommand, py::arg("path"), py::kw_only(), py::arg("displacement") = py::none(),
+             py::arg("force") = py::none(),
+             "The command of the cable at path from the next run() on: displacement= (shortening target, mm) or force= "
+             "(tension, mN), within the cable's limits as its own value would be; a controller of the scene overrides it")
+        .def("clear_commands", &PySimulation::clearCommands, "Back to the scene's own cable commands from the next run()")
         .def("constraint_space", &PySimulation::constraintSpace, py::arg("path"),
              "The constraint space of the ConstraintSolver at path at the last sample run: W_aa (m x m, mm/mN), W_ea (e x m), "
              "delta_a_free, delta_e_free, delta_a (mm), delta_e (mm), lambda (mN), cable_length (mm), effector_goal, saturated, "
-             "stability, sample, time, actuators (paths)");
+             "stability, sample, time, actuators (paths); with actuators and effectors J = W_ea W_aa^+ (mm/mm), "
+             "singular_values_W_ea, singular_values_J");
 }

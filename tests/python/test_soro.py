@@ -131,3 +131,35 @@ def test_the_constraint_space_is_what_the_constraint_monitor_records(tmp_path):
     np.testing.assert_array_equal(c["delta_a"], [a["delta"] for a in record["actuators"].values()])
     np.testing.assert_array_equal(c["cable_length"], [a["length"] for a in record["actuators"].values()])
     np.testing.assert_array_equal(c["delta_e"], np.concatenate([np.array(v) for v in record["effectors"].values()]))
+    np.testing.assert_array_equal(c["J"], np.array(record["J"]))
+    np.testing.assert_array_equal(c["singular_values_W_ea"], record["singular_values_W_ea"])
+    # J against numpy: W_ea W_aa^-1 (W_aa is well conditioned here), and its singular values.
+    np.testing.assert_allclose(c["J"], c["W_ea"] @ np.linalg.inv(c["W_aa"]), rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(c["singular_values_J"], np.linalg.svd(c["J"], compute_uv=False), rtol=1e-12)
+
+
+def test_set_command_is_the_cables_own_value(tmp_path):
+    # The Diamond's north cable at 3 mm set from Python, against the scene with value="3": the
+    # same run, byte for byte (monitor and state files).
+    path = str(pathlib.Path(os.environ["SORO_SOURCE_DIR"]) / "scenes" / "diamond" / "diamond_effector.xml")
+    by_attribute = soro.Simulation(soro.load(path, set={"Diamond/North/north.value": 3}))
+    by_attribute.run(samples=4, output=str(tmp_path / "attribute"))
+    sim = soro.Simulation(soro.load(path))
+    sim.set_command("Diamond/North/north", displacement=3.0)
+    sim.run(samples=4, output=str(tmp_path / "python"))
+    for name in ("constraints.jsonl", "diamond_effector.csv"):
+        assert (tmp_path / "python" / name).read_bytes() == (tmp_path / "attribute" / name).read_bytes(), name
+    # The scene's own command (20 mm, 1 mm per sample) gives another run.
+    sim.reset()
+    sim.clear_commands()
+    sim.run(samples=4, output=str(tmp_path / "scene"))
+    assert (tmp_path / "scene" / "constraints.jsonl").read_bytes() != (tmp_path / "python" / "constraints.jsonl").read_bytes()
+    # Bad commands: named errors, and nothing is set.
+    with pytest.raises(ValueError, match=r"the displacement for CableConstraint 'north' is not finite \(nan\)"):
+        sim.set_command("Diamond/North/north", displacement=float("nan"))
+    with pytest.raises(ValueError, match="exactly one"):
+        sim.set_command("Diamond/North/north", displacement=1.0, force=2.0)
+    with pytest.raises(TypeError, match="not a CableConstraint or CableActuator"):
+        sim.set_command("Diamond/fem", force=1.0)
+    with pytest.raises(KeyError):
+        sim.set_command("Diamond/North/nope", force=1.0)
