@@ -65,6 +65,13 @@ py::array_t<double> asArray(const Eigen::VectorXd& values) {
     return out;
 }
 
+// "(4, 2)" for an array's shape.
+std::string shapeText(const py::array& a) {
+    std::string text = "(";
+    for (py::ssize_t d = 0; d < a.ndim(); ++d) text += (d ? ", " : "") + std::to_string(a.shape(d));
+    return text + (a.ndim() == 1 ? ",)" : ")");
+}
+
 // A Simulation with the Scene it runs (kept alive by the Python Scene object it was made from).
 class PySimulation {
 public:
@@ -110,6 +117,26 @@ public:
     }
     py::array_t<double> velocities(const std::string& path) const {
         return asPoints(findMechanicalObject(scene_, path).getState(simulation_.getState()).v);
+    }
+    // Sets the node positions (mm) or velocities (mm/s) of the MechanicalObject at path in the
+    // current state, e.g. to start the next run from a chosen state; `what` names the argument.
+    void setNodeValues(const std::string& path, const py::array_t<double, py::array::c_style | py::array::forcecast>& values,
+                       bool positions) {
+        const soro::MechanicalObject& object = findMechanicalObject(scene_, path);
+        const char* what = positions ? "set_positions" : "set_velocities";
+        const py::ssize_t n = object.getNodeCount();
+        if (values.ndim() != 2 || values.shape(0) != n || values.shape(1) != 3)
+            throw py::value_error(std::string(what) + ": " + object.describe() + " has " + std::to_string(n) + " nodes: expected an array of shape (" +
+                                  std::to_string(n) + ", 3), got " + shapeText(values));
+        const double* data = values.data();
+        for (py::ssize_t i = 0; i < 3 * n; ++i)
+            if (!std::isfinite(data[i]))
+                throw py::value_error(std::string(what) + ": " + object.describe() + ": node " + std::to_string(i / 3) + " has a non-finite value (" +
+                                      soro::formatValue(data[i]) + ")");
+        SimTK::State state = simulation_.getState();
+        soro::SoftBodyState& body = object.updState(state);
+        (positions ? body.x : body.v) = Eigen::Map<const Eigen::VectorXd>(data, 3 * n);
+        simulation_.setState(state);
     }
 
     // The command of the cable at path for the next runs (until changed): a displacement target
@@ -240,6 +267,12 @@ PYBIND11_MODULE(_soro, m) {
         .def_property_readonly("sample", &PySimulation::getSample, "Index of the current sample (0: the initial state)")
         .def("positions", &PySimulation::positions, py::arg("path"), "Node positions (n x 3, mm) of the MechanicalObject at path")
         .def("velocities", &PySimulation::velocities, py::arg("path"), "Node velocities (n x 3, mm/s) of the MechanicalObject at path")
+        .def("set_positions", [](PySimulation& s, const std::string& path, const py::array_t<double, py::array::c_style | py::array::forcecast>& x) {
+                 s.setNodeValues(path, x, true);
+             }, py::arg("path"), py::arg("positions"), "Sets the node positions (n x 3, mm) of the MechanicalObject at path in the current state")
+        .def("set_velocities", [](PySimulation& s, const std::string& path, const py::array_t<double, py::array::c_style | py::array::forcecast>& v) {
+                 s.setNodeValues(path, v, false);
+             }, py::arg("path"), py::arg("velocities"), "Sets the node velocities (n x 3, mm/s) of the MechanicalObject at path in the current state")
         .def("set_command", &PySimulation::setCommand, py::arg("path"), py::kw_only(), py::arg("displacement") = py::none(),
              py::arg("force") = py::none(),
              "The command of the cable at path from the next run() on: displacement= (shortening target, mm) or force= "

@@ -163,3 +163,30 @@ def test_set_command_is_the_cables_own_value(tmp_path):
         sim.set_command("Diamond/fem", force=1.0)
     with pytest.raises(KeyError):
         sim.set_command("Diamond/North/nope", force=1.0)
+
+
+def test_a_run_from_a_state_set_from_python_continues_the_motion(beam, tmp_path):
+    # 6 samples in one run, against 3 samples, then the positions and velocities reached set into
+    # a fresh simulation (at time 0: the load is constant) and 3 more samples (the beam still
+    # swinging down).
+    whole = soro.Simulation(soro.load(str(beam)))
+    whole.run(samples=6, output=str(tmp_path / "whole"))
+    half = soro.Simulation(soro.load(str(beam)))
+    half.run(samples=3, output=str(tmp_path / "half"))
+    x, v = half.positions("Beam/dofs"), half.velocities("Beam/dofs")
+    resumed = soro.Simulation(soro.load(str(beam)))
+    resumed.set_positions("Beam/dofs", x)
+    resumed.set_velocities("Beam/dofs", v)
+    np.testing.assert_array_equal(resumed.positions("Beam/dofs"), x)
+    resumed.run(samples=3, output=str(tmp_path / "resumed"))
+    np.testing.assert_allclose(resumed.positions("Beam/dofs"), whole.positions("Beam/dofs"), rtol=0, atol=1e-9)
+    assert np.abs(resumed.positions("Beam/dofs") - x).max() > 1e-3  # it moved on
+    # Shapes and values checked, naming the body.
+    with pytest.raises(ValueError, match=r"MechanicalObject 'dofs' has 20 nodes: expected an array of shape \(20, 3\), got \(20, 2\)"):
+        resumed.set_positions("Beam/dofs", x[:, :2])
+    with pytest.raises(ValueError, match=r"got \(60,\)"):
+        resumed.set_positions("Beam/dofs", x.ravel())
+    bad = x.copy()
+    bad[3, 1] = np.nan
+    with pytest.raises(ValueError, match=r"set_velocities: MechanicalObject 'dofs': node 3 has a non-finite value \(nan\)"):
+        resumed.set_velocities("Beam/dofs", bad)
