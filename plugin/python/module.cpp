@@ -35,32 +35,28 @@ namespace {
     throw py::error_already_set();
 }
 
-// The MechanicalObject at `path` of the scene ("Trunk/dofs"), or a KeyError / TypeError naming it.
-const soro::MechanicalObject& findMechanicalObject(const soro::Scene& scene, const std::string& path) {
+// The component of type T at `path` of the scene ("Trunk/dofs"), or a KeyError (none there) or a
+// TypeError (another kind; `kind` says which kinds are expected) naming it.
+template <class T>
+const T& findComponentAs(const soro::Scene& scene, const std::string& path, const std::string& kind) {
     const soro::Component* component = scene.findComponent(path);
     if (!component) throw py::key_error("no component '" + path + "' in scene '" + scene.getName() + "'");
-    const auto* object = dynamic_cast<const soro::MechanicalObject*>(component);
-    if (!object) throw py::type_error("'" + path + "' is a " + component->getClassName() + ", not a MechanicalObject");
-    return *object;
+    const auto* typed = dynamic_cast<const T*>(component);
+    if (!typed) throw py::type_error("'" + path + "' is a " + component->getClassName() + ", not a " + kind);
+    return *typed;
 }
 
-// A 3n vector as an (n, 3) float64 array (a copy: the State changes at every sample).
-py::array_t<double> asPoints(const Eigen::VectorXd& values) {
-    const py::ssize_t n = values.size() / 3;
-    py::array_t<double> out({n, py::ssize_t{3}});
-    std::copy(values.data(), values.data() + values.size(), out.mutable_data());
-    return out;
-}
-
-// An Eigen matrix or vector as a float64 array (a copy).
+// A matrix as a float64 array of its shape (a copy: the State changes at every sample). Eigen
+// stores column-major, numpy's default is row-major.
 py::array_t<double> asArray(const Eigen::MatrixXd& values) {
     py::array_t<double> out({static_cast<py::ssize_t>(values.rows()), static_cast<py::ssize_t>(values.cols())});
-    for (Eigen::Index i = 0; i < values.rows(); ++i)
-        for (Eigen::Index j = 0; j < values.cols(); ++j) out.mutable_at(i, j) = values(i, j);
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(out.mutable_data(), values.rows(), values.cols()) = values;
     return out;
 }
-py::array_t<double> asArray(const Eigen::VectorXd& values) {
-    py::array_t<double> out(static_cast<py::ssize_t>(values.size()));
+// A vector as a 1-D array, or with `columns` as a (size / columns, columns) one (3: points).
+py::array_t<double> asArray(const Eigen::VectorXd& values, py::ssize_t columns = 0) {
+    py::array_t<double> out = columns ? py::array_t<double>({static_cast<py::ssize_t>(values.size()) / columns, columns})
+                                      : py::array_t<double>(static_cast<py::ssize_t>(values.size()));
     std::copy(values.data(), values.data() + values.size(), out.mutable_data());
     return out;
 }
@@ -113,16 +109,16 @@ public:
     double getTime() const { return simulation_.getState().getTime(); }
     long getSample() const { return std::lround(getTime() / scene_.getSamplePeriod()); }
     py::array_t<double> positions(const std::string& path) const {
-        return asPoints(findMechanicalObject(scene_, path).getState(simulation_.getState()).x);
+        return asArray(findMechanicalObject(path).getState(simulation_.getState()).x, 3);
     }
     py::array_t<double> velocities(const std::string& path) const {
-        return asPoints(findMechanicalObject(scene_, path).getState(simulation_.getState()).v);
+        return asArray(findMechanicalObject(path).getState(simulation_.getState()).v, 3);
     }
     // Sets the node positions (mm) or velocities (mm/s) of the MechanicalObject at path in the
-    // current state, e.g. to start the next run from a chosen state; `what` names the argument.
+    // current state, e.g. to start the next run from a chosen state.
     void setNodeValues(const std::string& path, const py::array_t<double, py::array::c_style | py::array::forcecast>& values,
                        bool positions) {
-        const soro::MechanicalObject& object = findMechanicalObject(scene_, path);
+        const soro::MechanicalObject& object = findMechanicalObject(path);
         const char* what = positions ? "set_positions" : "set_velocities";
         const py::ssize_t n = object.getNodeCount();
         if (values.ndim() != 2 || values.shape(0) != n || values.shape(1) != 3)
@@ -142,10 +138,7 @@ public:
     // The command of the cable at path for the next runs (until changed): a displacement target
     // (shortening, mm) or a force (tension, mN), as the cable's value/valueType attributes would.
     void setCommand(const std::string& path, std::optional<double> displacement, std::optional<double> force) {
-        const soro::Component* component = scene_.findComponent(path);
-        if (!component) throw py::key_error("no component '" + path + "' in scene '" + scene_.getName() + "'");
-        const auto* cable = dynamic_cast<const soro::CableBase*>(component);
-        if (!cable) throw py::type_error("'" + path + "' is a " + component->getClassName() + ", not a CableConstraint or CableActuator");
+        const soro::CableBase* cable = &findComponentAs<soro::CableBase>(scene_, path, "CableConstraint or CableActuator");
         if (displacement.has_value() == force.has_value())
             throw py::value_error("set_command: give displacement (mm) or force (mN) for " + cable->describe() + ", exactly one");
         const double value = displacement ? *displacement : *force;
@@ -163,12 +156,9 @@ public:
     // The constraint space of the ConstraintSolver at path at the last sample of the current or
     // last run (ConstraintSpace.h), as arrays.
     py::dict constraintSpace(const std::string& path) const {
-        const soro::Component* component = scene_.findComponent(path);
-        if (!component) throw py::key_error("no component '" + path + "' in scene '" + scene_.getName() + "'");
-        if (!dynamic_cast<const soro::ConstraintSolver*>(component))
-            throw py::type_error("'" + path + "' is a " + component->getClassName() + ", not a ConstraintSolver");
-        const auto* task = dynamic_cast<const soro::ConstraintSolverTask*>(simulation_.findTask(*component));
-        if (!task) throw py::value_error(component->describe() + " has no constraint space yet: it is computed by run()");
+        const auto& solver = findComponentAs<soro::ConstraintSolver>(scene_, path, "ConstraintSolver");
+        const auto* task = dynamic_cast<const soro::ConstraintSolverTask*>(simulation_.findTask(solver));
+        if (!task) throw py::value_error(solver.describe() + " has no constraint space yet: it is computed by run()");
         const soro::ConstraintSpace& c = task->getConstraintSpace();
         py::dict d;
         d["sample"] = c.sample;
@@ -198,6 +188,9 @@ public:
     }
 
 private:
+    const soro::MechanicalObject& findMechanicalObject(const std::string& path) const {
+        return findComponentAs<soro::MechanicalObject>(scene_, path, "MechanicalObject");
+    }
     // The ConstraintSolver driving `cable`, and the cable's index among its actuators.
     std::pair<const soro::ConstraintSolver*, int> findSolverOf(const soro::CableBase& cable) const {
         for (const soro::Component* c : scene_.getComponents())
