@@ -43,7 +43,6 @@ std::string CableBase::describeCollapsedSegment(const Eigen::VectorXd& x, double
     std::vector<Vec3> p;
     cablePoints(x, p);
     const bool pull = hasPullPoint.get();
-    const std::string of = " of " + points_.getPointsObject().describe();
     for (size_t s = 0; s < restSegments_.size(); ++s) {
         // Segment s joins the pull point and point 0 (pull, s = 0), or points k and k + 1.
         const size_t k = pull ? s - 1 : s;
@@ -53,7 +52,7 @@ std::string CableBase::describeCollapsedSegment(const Eigen::VectorXd& x, double
                                                 : "points " + std::to_string(selected_[k]) + " and " + std::to_string(selected_[k + 1]);
         char lengths[64];
         std::snprintf(lengths, sizeof lengths, " are %.2g mm apart, %.3g mm at rest", length, restSegments_[s]);
-        return ends + of + lengths;
+        return ends + " of " + points_.getPointsObject().describe() + lengths;
     }
     return "";
 }

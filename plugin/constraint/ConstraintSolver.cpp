@@ -238,31 +238,34 @@ private:
     static constexpr const char* kCollapsedConsequence =
         ": the tension pulls them through each other (the material between them compressed by more than 95 % along the cable), "
         "where the cable's direction and force flip, so the robot cannot settle there (docs/constraints.md)";
-    // The collapsed segments of the cables with a tension (lambda != 0: a slack cable's force does not
-    // flip) at x, "CableConstraint '/Trunk/S2/cable': points ... at rest" joined by "; ".
-    std::string describeCollapsedSegments(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda) const {
-        std::string text;
+    // The taut cables (lambda != 0: a slack cable's force does not flip) with a collapsed segment at
+    // x: their indices and "CableConstraint '/Trunk/S2/cable': points ... at rest".
+    std::vector<std::pair<size_t, std::string>> findCollapsedSegments(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda) const {
+        std::vector<std::pair<size_t, std::string>> found;
         const std::vector<const CableBase*>& cables = component_.getActuators();
         for (size_t i = 0; i < cables.size(); ++i) {
             if (lambda[static_cast<Eigen::Index>(i)] == 0) continue;
             const std::string segment = cables[i]->describeCollapsedSegment(x, kCollapsedFraction);
-            if (!segment.empty()) text += (text.empty() ? "" : "; ") + cables[i]->getClassName() + " '" + cables[i]->getPath() + "': " + segment;
+            if (!segment.empty()) found.emplace_back(i, cables[i]->getClassName() + " '" + cables[i]->getPath() + "': " + segment);
         }
+        return found;
+    }
+    // Those joined by "; ", for a failure's message.
+    std::string describeCollapsedSegments(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda) const {
+        std::string text;
+        for (const auto& [i, segment] : findCollapsedSegments(x, lambda)) text += (text.empty() ? "" : "; ") + segment;
         return text;
     }
     // A warning on stderr the first time a cable with a tension has a collapsed segment in this run
     // (the run goes on, as SOFA's would; its results past there are the cable model's artefact).
     void warnOfCollapsedSegments(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda, const SampleInfo& sample) {
-        const std::vector<const CableBase*>& cables = component_.getActuators();
-        collapsedWarned_.resize(cables.size(), false);
-        for (size_t i = 0; i < cables.size(); ++i) {
-            if (collapsedWarned_[i] || lambda[static_cast<Eigen::Index>(i)] == 0) continue;
-            const std::string segment = cables[i]->describeCollapsedSegment(x, kCollapsedFraction);
-            if (segment.empty()) continue;
+        collapsedWarned_.resize(component_.getActuators().size(), false);
+        for (const auto& [i, segment] : findCollapsedSegments(x, lambda)) {
+            if (collapsedWarned_[i]) continue;
             collapsedWarned_[i] = true;
             if (!quiet_)
-                std::fprintf(stderr, "%s: warning: at sample %ld (t = %g s), %s '%s': %s%s\n", component_.describe().c_str(), sample.index,
-                             sample.time, cables[i]->getClassName().c_str(), cables[i]->getPath().c_str(), segment.c_str(), kCollapsedConsequence);
+                std::fprintf(stderr, "%s: warning: at sample %ld (t = %g s), %s%s\n", component_.describe().c_str(), sample.index, sample.time,
+                             segment.c_str(), kCollapsedConsequence);
         }
     }
     std::vector<bool> collapsedWarned_;
