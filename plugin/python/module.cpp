@@ -78,33 +78,37 @@ public:
             throw py::value_error("run: duration must be a positive number of seconds, got " + soro::formatValue(*duration));
         if (samples && *samples < 1) throw py::value_error("run: samples must be at least 1, got " + std::to_string(*samples));
         if (duration && samples) throw py::value_error("run: give duration or samples, not both");
-        soro::RunOptions options;
-        options.duration = duration;
-        options.samples = samples;
-        if (!duration && !samples) options.duration = 1.0;  // as `soro run`
-        options.outputDirectory = output ? *output : (std::filesystem::path("soro-out") / scene_.getName()).string();
-        options.quiet = quiet;
-        // The commands set from Python, given to their solvers before the first sample.
-        options.onStart = [this](soro::Simulation& simulation) {
-            for (const auto& [cable, command] : commands_) {
-                const auto [solver, index] = findSolverOf(*cable);
-                auto* task = dynamic_cast<soro::ConstraintSolverTask*>(simulation.findTask(*solver));
-                if (!task) throw std::runtime_error(solver->describe() + " has no sample task in this run");
-                task->setCommand(index, command);
-            }
-        };
+        long count = samples ? *samples : std::lround((duration ? *duration : 1.0) / scene_.getSamplePeriod());  // 1 s: as `soro run`
+        // A run begun by step() is continued and ended; otherwise a run of its own.
+        if (!simulation_.isRunning()) begin(output, quiet);
+        else checkSameOutput("run", output);
+        advanceTo(simulation_.getLastSample() + count);
+        return finish();
+    }
+    // One or more samples of a run kept open between calls (begun by the first step(), ended by
+    // finish(), run() or reset()); its outputs are those of run() over the same samples.
+    long step(long samples, std::optional<std::string> output, bool quiet) {
+        if (samples < 1) throw py::value_error("step: samples must be at least 1, got " + std::to_string(samples));
+        if (!simulation_.isRunning()) begin(output, quiet);
+        else checkSameOutput("step", output);
+        advanceTo(simulation_.getLastSample() + samples);
+        return simulation_.getLastSample();
+    }
+    py::dict finish() {
+        if (!simulation_.isRunning()) throw py::value_error("finish: no run in progress (step() begins one)");
         soro::RunSummary summary;
         {
             py::gil_scoped_release release;
-            summary = simulation_.run(options);  // soro::RuntimeError -> soro.RunError (registered below)
+            summary = simulation_.end();
         }
         py::dict result;
         result["samples"] = summary.samples;
         result["simulated_time"] = summary.simulatedTime;
         result["wall_seconds"] = summary.wallSeconds;
-        result["output"] = options.outputDirectory;
+        result["output"] = output_;
         return result;
     }
+    bool isRunning() const { return simulation_.isRunning(); }
     void reset() { simulation_.reset(); }
     double getTime() const { return simulation_.getState().getTime(); }
     long getSample() const { return std::lround(getTime() / scene_.getSamplePeriod()); }
@@ -150,6 +154,7 @@ public:
         command.kind = displacement ? soro::ActuatorCommand::Kind::Displacement : soro::ActuatorCommand::Kind::Force;
         command.value = value;
         commands_[cable] = command;
+        if (simulation_.isRunning()) applyCommands(simulation_);  // a run in progress: from its next sample
     }
     void clearCommands() { commands_.clear(); }
 
@@ -188,6 +193,35 @@ public:
     }
 
 private:
+    // Begins a run into `output` (default soro-out/<scene name>), the commands and goals set from
+    // Python given to their tasks before the first sample.
+    void begin(const std::optional<std::string>& output, bool quiet) {
+        soro::RunOptions options;
+        output_ = output ? *output : (std::filesystem::path("soro-out") / scene_.getName()).string();
+        options.outputDirectory = output_;
+        options.quiet = quiet;
+        options.onStart = [this](soro::Simulation& simulation) { applyCommands(simulation); };
+        py::gil_scoped_release release;
+        simulation_.begin(options);  // soro::RuntimeError -> soro.RunError (registered below)
+    }
+    void advanceTo(long sample) {
+        py::gil_scoped_release release;
+        simulation_.advanceTo(sample);
+    }
+    void checkSameOutput(const char* what, const std::optional<std::string>& output) const {
+        if (output && *output != output_)
+            throw py::value_error(std::string(what) + ": a run into '" + output_ + "' is in progress; finish() it before one into '" +
+                                  *output + "'");
+    }
+    void applyCommands(soro::Simulation& simulation) const {
+        for (const auto& [cable, command] : commands_) {
+            const auto [solver, index] = findSolverOf(*cable);
+            auto* task = dynamic_cast<soro::ConstraintSolverTask*>(simulation.findTask(*solver));
+            if (!task) throw std::runtime_error(solver->describe() + " has no sample task in this run");
+            task->setCommand(index, command);
+        }
+    }
+
     const soro::MechanicalObject& findMechanicalObject(const std::string& path) const {
         return findComponentAs<soro::MechanicalObject>(scene_, path, "MechanicalObject");
     }
@@ -205,6 +239,7 @@ private:
     soro::Scene& scene_;
     soro::Simulation simulation_;
     std::map<const soro::CableBase*, soro::ActuatorCommand> commands_;
+    std::string output_;  // of the current or last run
 };
 
 std::unique_ptr<soro::Scene> load(const std::string& path, const std::optional<py::dict>& set, const std::vector<std::string>& plugins) {
@@ -253,9 +288,15 @@ PYBIND11_MODULE(_soro, m) {
         .def("run", &PySimulation::run, py::arg("duration") = py::none(), py::arg("samples") = py::none(), py::arg("output") = py::none(),
              py::arg("quiet") = true,
              "Runs from the current state for a duration (s) or a number of samples (default: 1 s, as `soro run`), writing the "
-             "scene's outputs into output (default soro-out/<scene name>). Raises soro.RunError when a sample fails (the last "
+             "scene's outputs into output (default soro-out/<scene name>); a run begun by step() is continued and ended. Raises soro.RunError when a sample fails (the last "
              "good state is written, and is the simulation's state).")
-        .def("reset", &PySimulation::reset, "Back to the scene's initial state (time 0)")
+        .def("step", &PySimulation::step, py::arg("samples") = 1, py::arg("output") = py::none(), py::arg("quiet") = true,
+             "Takes samples (default 1) of a run kept open between calls, begun by the first step() (outputs into output, "
+             "default soro-out/<scene name>) and ended by finish(), run() or reset(); returns the index of the last sample. "
+             "Its outputs are those of run() over the same samples. Raises soro.RunError as run() does (the run is then ended).")
+        .def("finish", &PySimulation::finish, "Ends the run begun by step() (outputs closed); returns the summary as run() does")
+        .def_property_readonly("running", &PySimulation::isRunning, "Whether a run begun by step() is in progress")
+        .def("reset", &PySimulation::reset, "Back to the scene's initial state (time 0); a run in progress is ended first")
         .def_property_readonly("time", &PySimulation::getTime, "Simulated time (s)")
         .def_property_readonly("sample", &PySimulation::getSample, "Index of the current sample (0: the initial state)")
         .def("positions", &PySimulation::positions, py::arg("path"), "Node positions (n x 3, mm) of the MechanicalObject at path")

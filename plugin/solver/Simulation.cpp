@@ -37,13 +37,23 @@ Simulation::Simulation(Scene& scene) : scene_(scene), state_(scene.getInitialSta
         long index = std::lround(state.getTime() / scene_.getSamplePeriod());
         if (index <= lastSample_ || index > finalSample_) return;
         sample(state, index);
-        if (options_ && options_->stopRequested && options_->stopRequested->load()) shouldTerminate = true;
+        if (options_.stopRequested && options_.stopRequested->load()) shouldTerminate = true;
     });
 }
 
-Simulation::~Simulation() { scene_.updSystem().updSampleEvent().setListener(nullptr); }
+Simulation::~Simulation() {
+    // A run in progress ends (its outputs closed) with its simulation.
+    if (running_) {
+        try {
+            end();
+        } catch (const std::exception&) {
+        }
+    }
+    scene_.updSystem().updSampleEvent().setListener(nullptr);
+}
 
 void Simulation::reset() {
+    if (running_) end();
     state_ = scene_.getInitialState();
     lastGood_ = state_;
     lastSample_ = -1;
@@ -59,6 +69,7 @@ void Simulation::setState(const SimTK::State& state) {
     state_ = state;
     lastGood_ = state_;
     lastSample_ = std::lround(state_.getTime() / scene_.getSamplePeriod());
+    if (running_) stepper_->initialize(state_);  // a run in parts continues from it
 }
 
 void Simulation::sample(SimTK::State& state, long index) {
@@ -69,7 +80,7 @@ void Simulation::sample(SimTK::State& state, long index) {
     // State kept for it: the soft bodies' x and v, the tensions, q and u; no cache).
     scene_.getSystem().copyVariables(state, lastGood_);
     lastSample_ = index;
-    if (options_ && options_->progress) options_->progress(info, finalSample_);
+    if (options_.progress) options_.progress(info, finalSample_);
 }
 
 std::string Simulation::writeLastGoodState(const RunOptions& options) {
@@ -108,22 +119,18 @@ std::string Simulation::writeLastGoodState(const RunOptions& options) {
     return when + " written to " + text + (problems.empty() ? std::string() : " (but" + problems.substr(1) + ")");
 }
 
-RunSummary Simulation::run(const RunOptions& options) {
-    const double dt = scene_.getSamplePeriod();
-    const long first = std::lround(state_.getTime() / dt);
-    long count = 0;
-    if (options.samples) count = *options.samples;
-    else if (options.duration) count = std::lround(*options.duration / dt);
-    if (count < 0) throw RuntimeError("the number of samples must be >= 0");
-    finalSample_ = first + count;
-    options_ = &options;
+void Simulation::begin(const RunOptions& options) {
+    if (running_) throw RuntimeError("a run of scene '" + scene_.getName() + "' is already in progress (end() it first)");
+    options_ = options;
+    firstSample_ = std::lround(state_.getTime() / scene_.getSamplePeriod());
+    finalSample_ = firstSample_;
 
     // Fresh per-run tasks, in phase order (solvers, controllers, outputs).
-    std::filesystem::create_directories(options.outputDirectory);
+    std::filesystem::create_directories(options_.outputDirectory);
     tasks_.clear();
     taskOwners_.clear();
-    context_ = std::make_unique<RunContext>(RunContext{scene_, options.outputDirectory,
-                                                       [this](const Component& c) { return findTask(c); }, options.quiet});
+    context_ = std::make_unique<RunContext>(RunContext{scene_, options_.outputDirectory,
+                                                       [this](const Component& c) { return findTask(c); }, options_.quiet});
     for (Component* c : scene_.getComponents())
         if (auto task = c->makeSampleTask(*context_)) {
             taskOwners_.emplace_back(c, task.get());
@@ -132,50 +139,93 @@ RunSummary Simulation::run(const RunOptions& options) {
     std::stable_sort(tasks_.begin(), tasks_.end(),
                      [](const auto& a, const auto& b) { return a->getPhase() < b->getPhase(); });
 
-    auto start = std::chrono::steady_clock::now();
-    RunSummary summary;
-    auto finishTasks = [&](const SimTK::State& state) {
-        SampleInfo last{lastSample_, state.getTime()};
-        for (auto& task : tasks_) task->finish(last, state);
-        options_ = nullptr;
-    };
+    startTime_ = std::chrono::steady_clock::now();
+    running_ = true;
     lastGood_ = state_;
     try {
-        if (options.onStart) options.onStart(*this);
-        // The initial sample, then Simbody steps from sample to sample.
-        if (lastSample_ < first) sample(state_, first);
-        std::unique_ptr<SimTK::Integrator> integrator = makeIntegrator(scene_);
-        SimTK::TimeStepper stepper(scene_.getSystem().getSystem(), *integrator);
-        stepper.initialize(state_);
-        const double finalTime = finalSample_ * dt;
-        if (finalSample_ > first) stepper.stepTo(finalTime);
-        state_ = stepper.getState();
-        // The event at the final time itself may be left to us.
-        bool stopped = options.stopRequested && options.stopRequested->load();
-        if (!stopped && lastSample_ < finalSample_ && std::abs(state_.getTime() - finalTime) <= 1e-9 * std::max(1.0, finalTime))
-            sample(state_, finalSample_);
-        summary.stopped = lastSample_ < finalSample_;
-        summary.samples = lastSample_ - first;
-        summary.simulatedTime = state_.getTime();
+        if (options_.onStart) options_.onStart(*this);
+        // The initial sample, then Simbody steps from sample to sample (advanceTo).
+        if (lastSample_ < firstSample_) sample(state_, firstSample_);
+        integrator_ = makeIntegrator(scene_);
+        stepper_ = std::make_unique<SimTK::TimeStepper>(scene_.getSystem().getSystem(), *integrator_);
+        stepper_->initialize(state_);
     } catch (const std::exception& e) {
-        // Stopped at the failing sample: back to the last completed one, written, outputs closed.
-        std::string message = "sample " + std::to_string(lastSample_ + 1) + " (t = " + formatValue((lastSample_ + 1) * dt) +
-                              " s): " + e.what();
-        if (options.writeLastGoodState) message += "; " + writeLastGoodState(options);
-        state_ = lastGood_;
-        for (auto& task : tasks_) {
-            try {
-                task->finish(SampleInfo{lastSample_, state_.getTime()}, state_);
-            } catch (const std::exception& closing) {
-                message += std::string("; while closing the outputs: ") + closing.what();
+        fail(e);
+    }
+}
+
+void Simulation::advanceTo(long target) {
+    if (!running_) throw RuntimeError("no run of scene '" + scene_.getName() + "' is in progress (begin() one first)");
+    if (target <= lastSample_) return;
+    const double dt = scene_.getSamplePeriod();
+    finalSample_ = target;
+    try {
+        const double finalTime = finalSample_ * dt;
+        stepper_->stepTo(finalTime);
+        state_ = stepper_->getState();
+        // The event at the final time itself may be left to us: then the sample is taken on the
+        // integrator's own state, which the next advanceTo continues from (as after an event).
+        const bool stopped = options_.stopRequested && options_.stopRequested->load();
+        if (!stopped && lastSample_ < finalSample_ && std::abs(state_.getTime() - finalTime) <= 1e-9 * std::max(1.0, finalTime)) {
+            SimTK::State& advanced = integrator_->updAdvancedState();
+            if (advanced.getTime() == state_.getTime()) {
+                sample(advanced, finalSample_);
+                integrator_->reinitialize(SimTK::Stage::Model, false);
+                state_ = advanced;
+            } else {  // an interpolated report: the sample on it, and the stepping restarts there
+                sample(state_, finalSample_);
+                stepper_->initialize(state_);
             }
         }
-        options_ = nullptr;
-        throw RuntimeError(message);
+    } catch (const std::exception& e) {
+        fail(e);
     }
-    finishTasks(state_);
-    summary.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+RunSummary Simulation::end() {
+    if (!running_) throw RuntimeError("no run of scene '" + scene_.getName() + "' is in progress");
+    RunSummary summary;
+    summary.stopped = lastSample_ < finalSample_;
+    summary.samples = lastSample_ - firstSample_;
+    summary.simulatedTime = state_.getTime();
+    running_ = false;
+    stepper_.reset();
+    integrator_.reset();
+    const SampleInfo last{lastSample_, state_.getTime()};
+    for (auto& task : tasks_) task->finish(last, state_);
+    summary.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - startTime_).count();
     return summary;
+}
+
+void Simulation::fail(const std::exception& e) {
+    // Stopped at the failing sample: back to the last completed one, written, outputs closed.
+    const double dt = scene_.getSamplePeriod();
+    std::string message = "sample " + std::to_string(lastSample_ + 1) + " (t = " + formatValue((lastSample_ + 1) * dt) + " s): " + e.what();
+    if (options_.writeLastGoodState) message += "; " + writeLastGoodState(options_);
+    state_ = lastGood_;
+    running_ = false;
+    stepper_.reset();
+    integrator_.reset();
+    for (auto& task : tasks_) {
+        try {
+            task->finish(SampleInfo{lastSample_, state_.getTime()}, state_);
+        } catch (const std::exception& closing) {
+            message += std::string("; while closing the outputs: ") + closing.what();
+        }
+    }
+    throw RuntimeError(message);
+}
+
+RunSummary Simulation::run(const RunOptions& options) {
+    const double dt = scene_.getSamplePeriod();
+    const long first = std::lround(state_.getTime() / dt);
+    long count = 0;
+    if (options.samples) count = *options.samples;
+    else if (options.duration) count = std::lround(*options.duration / dt);
+    if (count < 0) throw RuntimeError("the number of samples must be >= 0");
+    begin(options);
+    advanceTo(first + count);
+    return end();
 }
 
 }  // namespace soro

@@ -7,6 +7,12 @@
 //   sim.run(options);
 //   sim.reset();  // back to the scene's initial State; a new run gives identical results
 //
+// A run can also be taken in parts (a program stepping it, e.g. the Python module's step()):
+//   sim.begin(options);          // tasks made, outputs opened, the initial sample taken
+//   sim.advanceTo(sim.getLastSample() + 1);  // ... as often as wanted
+//   sim.end();                   // outputs closed
+// and gives the same samples and the same output files as run() over the same samples.
+//
 // One Simulation at a time per Scene (the scene's sample event calls back into it); use one Scene
 // per thread to run variants in parallel.
 //
@@ -22,6 +28,7 @@
 #include "core/Scene.h"
 
 #include <atomic>
+#include <chrono>
 #include <functional>
 #include <optional>
 #include <stdexcept>
@@ -68,12 +75,23 @@ public:
     // Runs from the current State; throws RuntimeError (last good state written, outputs closed
     // first; the State is then that of the last completed sample).
     RunSummary run(const RunOptions& options);
-    // Back to the scene's initial State (time 0).
+    // The same run in parts. begin() makes the tasks, calls onStart and takes the current sample
+    // (options.duration and options.samples are ignored); advanceTo(k) takes the samples up to k
+    // (> getLastSample()); end() finishes the tasks. A failure in begin() or advanceTo() ends the
+    // run as in run() and throws the same RuntimeError.
+    void begin(const RunOptions& options);
+    void advanceTo(long sample);
+    RunSummary end();
+    bool isRunning() const { return running_; }
+    // The index of the last completed sample (-1 before the first of a new simulation).
+    long getLastSample() const { return lastSample_; }
+    // Back to the scene's initial State (time 0); a run in progress is ended first.
     void reset();
     const SimTK::State& getState() const { return state_; }
     // The task a component made for the current (or last finished) run; nullptr if none.
     SampleTask* findTask(const Component& component) const;
-    // Continue from a State copied earlier from this simulation (or from the scene).
+    // Continue from a State copied earlier from this simulation (or from the scene); a run in
+    // progress continues from it.
     void setState(const SimTK::State& state);
 
 private:
@@ -81,6 +99,9 @@ private:
     // After a failure: the last good state written by the tasks (or the fallback); the text for
     // the error message ("last good state (sample K, t = T s) written to ...").
     std::string writeLastGoodState(const RunOptions& options);
+    // A failure during a run: back to the last completed sample, its state written, the tasks
+    // finished; throws the RuntimeError naming the failing sample.
+    [[noreturn]] void fail(const std::exception& e);
 
     Scene& scene_;
     SimTK::State state_;
@@ -88,9 +109,14 @@ private:
     std::vector<std::unique_ptr<SampleTask>> tasks_;  // of the current run, in phase order
     std::vector<std::pair<const Component*, SampleTask*>> taskOwners_;
     long lastSample_ = -1;
-    const RunOptions* options_ = nullptr;
-    long finalSample_ = 0;
+    RunOptions options_;  // of the current run
+    bool running_ = false;
+    long firstSample_ = 0;  // the sample the current run began at
+    long finalSample_ = 0;  // the last sample the current advanceTo takes
+    std::chrono::steady_clock::time_point startTime_;
     std::unique_ptr<RunContext> context_;  // of the current run
+    std::unique_ptr<SimTK::Integrator> integrator_;  // of the current run, from sample to sample
+    std::unique_ptr<SimTK::TimeStepper> stepper_;
 };
 
 }  // namespace soro

@@ -190,3 +190,48 @@ def test_a_run_from_a_state_set_from_python_continues_the_motion(beam, tmp_path)
     bad[3, 1] = np.nan
     with pytest.raises(ValueError, match=r"set_velocities: MechanicalObject 'dofs': node 3 has a non-finite value \(nan\)"):
         resumed.set_velocities("Beam/dofs", bad)
+
+
+def test_stepping_gives_the_run_of_the_same_samples(beam, tmp_path):
+    # 30 step() calls, then finish(): the output files of one run(samples=30), byte for byte; a
+    # rigid-body scene too, whose Simbody integrator is stopped at every sample by step().
+    source = pathlib.Path(os.environ.get("SORO_SOURCE_DIR", "."))
+    for scene_path, name in ((beam, "state.csv"), (source / "scenes" / "double_pendulum.xml", "double_pendulum.csv")):
+        whole = soro.Simulation(soro.load(str(scene_path)))
+        whole.run(samples=30, output=str(tmp_path / "whole"))
+        stepped = soro.Simulation(soro.load(str(scene_path)))
+        assert not stepped.running
+        for k in range(1, 31):
+            assert stepped.step(output=str(tmp_path / "stepped")) == k
+            assert stepped.running and stepped.sample == k
+        assert stepped.finish()["samples"] == 30
+        assert not stepped.running
+        assert (tmp_path / "stepped" / name).read_bytes() == (tmp_path / "whole" / name).read_bytes()
+
+
+def test_run_continues_and_ends_a_stepped_run(beam, tmp_path):
+    whole = soro.Simulation(soro.load(str(beam)))
+    whole.run(samples=20, output=str(tmp_path / "whole"))
+    sim = soro.Simulation(soro.load(str(beam)))
+    sim.step(samples=5, output=str(tmp_path / "mixed"))
+    summary = sim.run(samples=15)
+    assert summary["samples"] == 20 and not sim.running
+    assert (tmp_path / "mixed" / "state.csv").read_bytes() == (tmp_path / "whole" / "state.csv").read_bytes()
+    # reset() ends a run in progress; its file is complete up to where it stopped.
+    sim.reset()
+    sim.step(samples=3, output=str(tmp_path / "reset"))
+    sim.reset()
+    assert not sim.running and sim.sample == 0
+    assert len((tmp_path / "reset" / "state.csv").read_text().splitlines()) > 1
+
+
+def test_bad_steps_raise_clear_exceptions(beam, tmp_path):
+    sim = soro.Simulation(soro.load(str(beam)))
+    with pytest.raises(ValueError, match="samples must be at least 1"):
+        sim.step(samples=0)
+    with pytest.raises(ValueError, match="no run in progress"):
+        sim.finish()
+    sim.step(output=str(tmp_path / "a"))
+    with pytest.raises(ValueError, match="in progress; finish"):
+        sim.step(output=str(tmp_path / "b"))
+    sim.finish()
