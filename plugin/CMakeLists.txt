@@ -9,6 +9,7 @@
 #   fem/        tetrahedral force fields and the CHOLMOD sparse solver                 [numerics]
 #   app/        the `soro` command
 #   python/     the `soro` Python package (pybind11)
+include(GNUInstallDirs)
 add_library(soro SHARED)
 add_library(soro::soro ALIAS soro)
 set_target_properties(soro PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
@@ -55,7 +56,6 @@ add_subdirectory(app)
 add_subdirectory(python)
 
 # Install tree with an exported CMake config so that plugins can `find_package(soro)`.
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS soro EXPORT soroTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -7,6 +7,7 @@ target_sources(soro PRIVATE
   ObserverClosedLoopController.cpp
   ObserverController.cpp
   OpenLoopController.cpp
+  PythonController.cpp
   RigidBallDisturbance.cpp
   ServoCablePlant.cpp
   WaypointTrajectory.cpp

@@ -14,7 +14,7 @@ endif()
 if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3)
 endif()
-find_package(Python 3 COMPONENTS Interpreter Development.Module)
+find_package(Python 3 COMPONENTS Interpreter Development.Module Development.Embed)
 find_package(pybind11 2.10 CONFIG)
 if(NOT Python_FOUND OR NOT pybind11_FOUND)
   message(WARNING "soro: Python bindings not built (python3-dev and pybind11-dev are needed; setup.sh installs them)")
@@ -22,10 +22,22 @@ if(NOT Python_FOUND OR NOT pybind11_FOUND)
 endif()
 
 set(SORO_PYTHON_DIR ${PROJECT_BINARY_DIR}/python/soro)
-pybind11_add_module(soro_python MODULE NO_EXTRAS module.cpp)
+pybind11_add_module(soro_python MODULE NO_EXTRAS module.cpp ControlLawBridge.cpp)
 set_target_properties(soro_python PROPERTIES OUTPUT_NAME _soro LIBRARY_OUTPUT_DIRECTORY ${SORO_PYTHON_DIR})
 target_link_libraries(soro_python PRIVATE soro)
 target_compile_options(soro_python PRIVATE -Wall -Wextra)
+
+# The interpreter embedded in `soro run` for PythonController (control/PythonController.h),
+# loaded at run time from libsoro's directory; libsoro itself does not link Python.
+set(soro_python_site lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages)
+add_library(soro_python_embed SHARED embed.cpp)
+target_link_libraries(soro_python_embed PRIVATE pybind11::embed ${CMAKE_DL_LIBS})
+target_compile_definitions(soro_python_embed PRIVATE
+  SORO_PYTHON_SITE_SUBDIR="python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages")
+set_target_properties(soro_python_embed PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+target_compile_options(soro_python_embed PRIVATE -Wall -Wextra)
+add_dependencies(soro_python soro_python_embed)
+install(TARGETS soro_python_embed LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
 # The package's Python files, copied next to the module at every build.
 set(soro_python_files __init__.py)
@@ -39,7 +51,6 @@ set_property(GLOBAL PROPERTY SORO_PYTHON_EXECUTABLE ${Python_EXECUTABLE})
 
 # Installed where Debian's python3 looks in the install prefix: lib/python3.X/dist-packages (for
 # /usr/local, /usr/local/lib/python3.11/dist-packages); the module finds libsoro in <prefix>/lib.
-set(soro_python_site lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages)
 set_target_properties(soro_python PROPERTIES INSTALL_RPATH "$ORIGIN/../../..")
 install(TARGETS soro_python LIBRARY DESTINATION ${soro_python_site}/soro)
 foreach(file ${soro_python_files})

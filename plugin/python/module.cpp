@@ -3,10 +3,15 @@
 // numpy arrays. The GIL is released while soro computes.
 #include "constraint/ConstraintSolver.h"
 #include "constraint/JacobianAnalysis.h"
+#include "fem/PseudoInverse.h"
 #include "core/Scene.h"
 #include "softbody/MechanicalObject.h"
 #include "solver/Simulation.h"
 
+#include "Arrays.h"
+#include "ControlLawBridge.h"
+
+#include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -17,6 +22,7 @@
 #include <optional>
 
 namespace py = pybind11;
+using soro::python::asArray;
 
 namespace {
 
@@ -44,21 +50,6 @@ const T& findComponentAs(const soro::Scene& scene, const std::string& path, cons
     const auto* typed = dynamic_cast<const T*>(component);
     if (!typed) throw py::type_error("'" + path + "' is a " + component->getClassName() + ", not a " + kind);
     return *typed;
-}
-
-// A matrix as a float64 array of its shape (a copy: the State changes at every sample). Eigen
-// stores column-major, numpy's default is row-major.
-py::array_t<double> asArray(const Eigen::MatrixXd& values) {
-    py::array_t<double> out({static_cast<py::ssize_t>(values.rows()), static_cast<py::ssize_t>(values.cols())});
-    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(out.mutable_data(), values.rows(), values.cols()) = values;
-    return out;
-}
-// A vector as a 1-D array, or with `columns` as a (size / columns, columns) one (3: points).
-py::array_t<double> asArray(const Eigen::VectorXd& values, py::ssize_t columns = 0) {
-    py::array_t<double> out = columns ? py::array_t<double>({static_cast<py::ssize_t>(values.size()) / columns, columns})
-                                      : py::array_t<double>(static_cast<py::ssize_t>(values.size()));
-    std::copy(values.data(), values.data() + values.size(), out.mutable_data());
-    return out;
 }
 
 // "(4, 2)" for an array's shape.
@@ -274,6 +265,14 @@ std::unique_ptr<soro::Scene> load(const std::string& path, const std::optional<p
 PYBIND11_MODULE(_soro, m) {
     m.doc() = "soro: soft-robot simulation and control with real-time FEM (docs/python.md)";
     py::register_exception<soro::RuntimeError>(m, "RunError", PyExc_RuntimeError);
+    soro::python::bindControlLaws(m);
+
+    m.def("pinv", [](const Eigen::MatrixXd& A, double rankTolerance) {
+              if (!(rankTolerance >= 0)) throw py::value_error("pinv: rank_tolerance must be >= 0, got " + soro::formatValue(rankTolerance));
+              return asArray(soro::fem::calcPseudoInverse(A, rankTolerance));
+          }, py::arg("A"), py::arg("rank_tolerance") = 1e-9,
+          "The minimum-norm pseudo-inverse A^+ that soro's controllers use (fem/PseudoInverse.h): singular values at or below "
+          "rank_tolerance x the largest dropped; equal bit for bit to the C++ laws' A^+");
 
     py::class_<soro::Scene>(m, "Scene", "A loaded scene (soro.load)")
         .def_property_readonly("name", &soro::Scene::getName, "The scene's name (its file's stem)")

@@ -21,6 +21,30 @@ class SceneError(Exception):
         self.diagnostics = list(diagnostics)
 
 
-from ._soro import RunError, Scene, Simulation, load  # noqa: E402  (SceneError first: _soro raises it)
+class ControlLaw:
+    """The base of control laws written in Python, used by a scene's PythonController
+    (docs/python.md, "Control laws in Python"):
 
-__all__ = ["RunError", "Scene", "SceneError", "Simulation", "load"]
+        class PI(soro.ControlLaw):
+            def compute(self, ctx):          # ctx: soro.ControlContext of control sample k
+                e = ctx.goal - ctx.measured
+                return {"displacement_increment": 0.5 * np.linalg.pinv(ctx.J) @ e}
+
+    One instance per run, made with the controller's parameters as keyword arguments (they become
+    attributes unless the class defines its own __init__). compute(ctx) returns None (hold the
+    tensions) or a dict with one of "force" (tension targets, mN), "force_increment" (added to
+    ctx.lambda_), "displacement" (shortening targets, mm), "displacement_increment" (added to
+    ctx.delta_a), m values each, and optionally "limited": True when the limits kept the law from
+    what it wanted (the sample is then reported saturated)."""
+
+    def __init__(self, **parameters):
+        for name, value in parameters.items():
+            setattr(self, name, value)
+
+    def compute(self, ctx):
+        raise NotImplementedError(type(self).__name__ + ".compute(ctx) is not defined")
+
+
+from ._soro import ControlContext, RunError, Scene, Simulation, load, pinv  # noqa: E402  (SceneError, ControlLaw first: _soro uses them)
+
+__all__ = ["ControlContext", "ControlLaw", "RunError", "Scene", "SceneError", "Simulation", "load", "pinv"]
