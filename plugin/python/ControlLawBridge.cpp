@@ -157,8 +157,8 @@ public:
     }
 
 private:
-    // The class named by the controller, from its file (executed as a module of its own; the
-    // file's directory put on sys.path so that it can import its neighbours).
+    // The class named by the controller, from its file (executed as the module soro_law_<stem>;
+    // the file's directory put on sys.path so that it can import its neighbours).
     static py::object loadClass(const PythonController& controller) {
         const std::filesystem::path file = std::filesystem::absolute(controller.getResolvedFile());
         try {
@@ -169,7 +169,10 @@ private:
             py::module_ util = py::module_::import("importlib.util");
             py::object spec = util.attr("spec_from_file_location")("soro_law_" + file.stem().string(), file.string());
             if (spec.is_none()) throw std::runtime_error("'" + file.string() + "' cannot be imported as a Python module");
+            // Registered in sys.modules as soro_law_<stem> (as importlib's recipe does: classes
+            // defined in it then pickle and introspect as usual).
             py::object module = util.attr("module_from_spec")(spec);
+            sys.attr("modules")[spec.attr("name")] = module;
             spec.attr("loader").attr("exec_module")(module);
             const std::string name = controller.className.get();
             if (!py::hasattr(module, name.c_str())) throw std::runtime_error("'" + file.string() + "' defines no '" + name + "'");
