@@ -3,13 +3,12 @@ observer-based closed loop in force mode,
 
     e = y_k - y_d,    dlambda = -mu W_ea^+ e,    lambda_{k+1} = lambda_k + dlambda,
 
-with W_ea^+ the minimum-norm pseudo-inverse (singular values at or below rankTolerance x the
-largest dropped, as soro's C++ law). The C++ ObserverClosedLoopController also bounds the increment
-within the force limits when W_ea^+ e would leave them (tensionDistribution="bounded"); this law
-reports such a sample instead (it never happens in the CPC run: the test checks that no sample is
-saturated). Used by examples/python/cpc.xml."""
-import numpy as np
-
+with W_ea^+ soro's minimum-norm pseudo-inverse (soro.pinv: singular values at or below
+rankTolerance x the largest dropped, the one the C++ law uses, so that this law computes what it
+does bit for bit). The ControllerTask clamps the tensions to [minForce, maxForce] and reports
+those samples saturated, as for every law; the C++ ObserverClosedLoopController also redistributes
+an increment that would leave the limits (tensionDistribution="bounded"), which never happens in
+the CPC run (0 saturated samples). Used by examples/python/cpc.xml."""
 import soro
 
 
@@ -20,7 +19,4 @@ class CPC(soro.ControlLaw):
 
     def compute(self, ctx):
         error = ctx.measured - ctx.goal
-        d_lambda = -self.mu * (soro.pinv(ctx.W_ea, self.rank_tolerance) @ error)
-        target = ctx.lambda_ + d_lambda
-        outside = bool(np.any(target < ctx.min_force) or np.any(target > ctx.max_force))
-        return {"force_increment": d_lambda, "limited": outside}
+        return {"force_increment": -self.mu * (soro.pinv(ctx.W_ea, self.rank_tolerance) @ error)}

@@ -3,6 +3,7 @@
 //   soro check SCENE
 //   soro components [NAME] [--format text|markdown]
 //   soro bench constraint SCENE [--samples N] [--solver PATH] [--set PATH=VALUE ...]   (per-phase cost of a sample)
+//   soro bench control SCENE [--duration T | --samples N] [--set PATH=VALUE ...]         (cost of the control law)
 //   soro sweep SWEEP [--jobs N] [--output DIR] [--resume] [--no-figures] [--quiet]   (design-variant sweeps; also under mpirun)
 //   soro experiment paper [--output DIR] [--only cpc,opc,...] [--jobs N] [--set PATH=VALUE ...]   (Table I, Figures 3-5)
 // Exit codes: 0 success, 2 scene or usage error, 1 runtime failure.
@@ -10,6 +11,7 @@
 #include "ProgressBar.h"
 #include "SweepCommand.h"
 #include "constraint/ConstraintSolver.h"
+#include "control/Controller.h"
 #include "core/ComponentDocs.h"
 #include "core/Scene.h"
 #include "core/Version.h"
@@ -223,6 +225,43 @@ int benchConstraintCommand(const CommonOptions& common, long samples, const std:
     return summary.stopped ? 1 : 0;
 }
 
+// soro bench control: runs the scene and prints the wall time of its controller's law per control
+// sample (ControlSample::lawMicroseconds): the cost of a control law, e.g. a Python law
+// (PythonController) against the C++ one it transcribes on the same scene.
+int benchControlCommand(const CommonOptions& common, std::optional<double> duration, std::optional<long> samples) {
+    std::unique_ptr<soro::Scene> scene = soro::Scene::loadFile(common.scene, makeSceneOptions(common));
+    std::vector<const soro::Controller*> controllers;
+    for (soro::Component* c : scene->getComponents())
+        if (auto* controller = dynamic_cast<const soro::Controller*>(c)) controllers.push_back(controller);
+    if (controllers.size() != 1) {
+        std::cerr << "soro: error: " << common.scene << ": bench control needs one controller, found " << controllers.size() << "\n";
+        return 2;
+    }
+    const soro::Controller& controller = *controllers.front();
+    soro::Simulation simulation(*scene);
+    soro::RunOptions options;
+    options.duration = duration;
+    options.samples = samples;
+    if (!duration && !samples) options.duration = 1.0;
+    options.outputDirectory = (std::filesystem::temp_directory_path() / "soro-bench").string();
+    options.stopRequested = &gStopRequested;
+    options.quiet = true;
+    std::vector<double> law;
+    options.progress = [&](const soro::SampleInfo& s, long) {
+        auto* task = dynamic_cast<const soro::ControllerTask*>(simulation.findTask(controller));
+        if (task && !task->getHistory().empty() && task->getLast().sample == s.index) law.push_back(task->getLast().lawMicroseconds);
+    };
+    std::signal(SIGINT, requestStop);
+    soro::RunSummary summary;
+    if (!runReportingErrors(simulation, options, summary)) return 1;
+    const Figures f = summarize(law);
+    std::printf("%s: %s, %zu control samples (period %.6g s)\n", common.scene.c_str(), controller.describe().c_str(), law.size(),
+                controller.getSamplingPeriod());
+    std::printf("%-34s %9s %9s %9s %9s\n", "law (us per control sample)", "mean", "median", "p95", "max");
+    std::printf("%-34s %9.2f %9.2f %9.2f %9.2f\n", "calcCommands", f.mean, f.median, f.p95, f.max);
+    return summary.stopped ? 1 : 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -260,6 +299,13 @@ int main(int argc, char** argv) {
 
     CLI::App* bench = app.add_subcommand("bench", "Benchmarks of scenes");
     bench->require_subcommand(1);
+    CLI::App* benchControl =
+        bench->add_subcommand("control", "Cost of the controller's law per control sample (us), run on a scene");
+    addCommon(benchControl);
+    std::optional<double> benchControlDuration;
+    std::optional<long> benchControlSamples;
+    benchControl->add_option("--duration", benchControlDuration, "Simulated time (s; default 1 s)")->check(CLI::PositiveNumber);
+    benchControl->add_option("--samples", benchControlSamples, "Samples to run instead of a duration")->check(CLI::PositiveNumber);
     CLI::App* benchConstraint =
         bench->add_subcommand("constraint", "Cost of each phase of the ConstraintSolver's samples (ms), run on a scene");
     addCommon(benchConstraint);
@@ -330,6 +376,7 @@ int main(int argc, char** argv) {
             return soro::app::runSweepCommand(sweepOptions);
         }
         if (*benchConstraint) return benchConstraintCommand(common, benchSamples, benchPerSample, benchSolver);
+        if (*benchControl) return benchControlCommand(common, benchControlDuration, benchControlSamples);
         if (*components) {
             soro::Registry registry;
             soro::registerBuiltinComponents(registry);

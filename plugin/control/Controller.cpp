@@ -7,8 +7,8 @@
 #include "core/Scene.h"
 #include "solver/StaticSolver.h"
 
-
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -168,7 +168,9 @@ void ControllerTask::atSample(const SampleInfo& sample, SimTK::State&) {
     // The law's commands for sample k+1.
     const ControlContext context{sample.index, sample.time, component_.getSamplingPeriod(), measured, out.goal, space, limits};
     out.commands.assign(m, ActuatorCommand{ActuatorCommand::Kind::HoldForce, 0});
+    const auto lawStart = std::chrono::steady_clock::now();
     law_->calcCommands(context, out.commands);
+    out.lawMicroseconds = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - lawStart).count();
     if (static_cast<int>(out.commands.size()) != m)
         throw std::runtime_error(component_.describe() + ": the law wrote " + std::to_string(out.commands.size()) + " commands for " +
                                  std::to_string(m) + " actuators");

@@ -149,6 +149,7 @@ struct ControlSample {
     std::vector<ActuatorCommand> plantCommands;  // sent to the plant (empty without one): displacement targets for servo drivers
     std::vector<bool> clamped;             // per actuator: the law's command was clamped to a limit
     bool saturated = false;                // a command clamped, or the solver held an actuator at a limit at k
+    double lawMicroseconds = 0;            // wall time of the law's calcCommands (soro bench control)
 };
 
 struct ControlStatistics {

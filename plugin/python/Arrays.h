@@ -32,8 +32,8 @@ inline pybind11::array_t<bool> asArray(const std::vector<bool>& values) {
     return out;
 }
 // The same array, made read-only (numpy's writeable flag off): values soro gives, not soro's to set.
-template <class T>
-pybind11::array_t<T> readOnly(pybind11::array_t<T> a) {
+template <class T, int Flags>
+pybind11::array_t<T, Flags> readOnly(pybind11::array_t<T, Flags> a) {
     pybind11::detail::array_proxy(a.ptr())->flags &= ~pybind11::detail::npy_api::NPY_ARRAY_WRITEABLE_;
     return a;
 }

@@ -17,26 +17,54 @@ namespace soro::python {
 
 namespace {
 
-// What compute(ctx) sees: the ControlContext of one call, valid during that call only (the
-// arrays it gives are read-only copies, which stay valid).
+// What compute(ctx) sees: the ControlContext of the current call (valid during that call only).
+// Its arrays are soro's values in arrays kept for the run, one per field, read-only for Python and
+// refreshed in place when read: no allocation per sample (numpy's allocations are most of the cost
+// of a small law), and nothing that can dangle. A law keeping a value across samples copies it
+// (np.array(ctx.W_ea)).
 class ContextView {
 public:
-    ContextView(const ControlContext& context, const std::string& owner) : context_(&context), owner_(owner) {}
-    void invalidate() { context_ = nullptr; }
+    enum Field { Measured, Goal, Wea, Waa, Jacobian, DeltaE, DeltaA, Lambda, DeltaAFree, DeltaEFree, CableLength, EffectorWeight,
+                 MinForce, MaxForce, MinDisplacement, MaxDisplacement, MaxDisplacementVariation, FieldCount };
+
+    explicit ContextView(const std::string& owner) : owner_(owner) {}
+    void point(const ControlContext* context) { context_ = context; }
     const ControlContext& get() const {
         if (!context_) throw py::value_error(owner_ + ": a ControlContext is valid only during the compute() call it was given to");
         return *context_;
     }
-    py::array_t<double> limit(double ActuatorLimits::*field) const {
+    // The field's array, holding `values` (a vector: columns = 0).
+    py::array fill(Field field, const double* values, py::ssize_t rows, py::ssize_t columns) {
+        Slot& slot = slots_[field];
+        if (!slot.array || slot.rows != rows || slot.columns != columns) {
+            py::array_t<double, py::array::f_style> array =
+                columns ? py::array_t<double, py::array::f_style>({rows, columns}) : py::array_t<double, py::array::f_style>(rows);
+            slot.data = array.mutable_data();
+            slot.array = readOnly(array);
+            slot.rows = rows;
+            slot.columns = columns;
+        }
+        std::copy(values, values + rows * std::max<py::ssize_t>(columns, 1), slot.data);
+        return slot.array;
+    }
+    py::array fill(Field field, const Eigen::MatrixXd& values) { return fill(field, values.data(), values.rows(), values.cols()); }
+    py::array fill(Field field, const Eigen::VectorXd& values) { return fill(field, values.data(), values.size(), 0); }
+    py::array limit(Field field, double ActuatorLimits::*member) {
         const std::vector<ActuatorLimits>& limits = get().limits;
-        py::array_t<double> out(static_cast<py::ssize_t>(limits.size()));
-        for (size_t i = 0; i < limits.size(); ++i) out.mutable_data()[i] = limits[i].*field;
-        return readOnly(out);
+        Eigen::VectorXd values(static_cast<Eigen::Index>(limits.size()));
+        for (size_t i = 0; i < limits.size(); ++i) values[static_cast<Eigen::Index>(i)] = limits[i].*member;
+        return fill(field, values);
     }
 
 private:
-    const ControlContext* context_;
+    struct Slot {
+        py::array array;
+        double* data = nullptr;
+        py::ssize_t rows = -1, columns = -1;
+    };
+    const ControlContext* context_ = nullptr;
     std::string owner_;
+    Slot slots_[FieldCount];
 };
 
 // The command kinds compute() may return, by their key.
@@ -54,26 +82,31 @@ constexpr CommandKey commandKeys[] = {{"force", ActuatorCommand::Kind::Force, fa
 class PythonLaw final : public ControlLaw {
 public:
     PythonLaw(const PythonController& controller, py::object instance)
-        : who_(controller.describe()), instance_(std::move(instance)), compute_(instance_.attr("compute")) {}
+        : who_(controller.describe()), instance_(std::move(instance)), compute_(instance_.attr("compute")) {
+        // One context object for the run, pointed at each sample's ControlContext during compute().
+        auto view = std::make_unique<ContextView>(who_);
+        view_ = view.get();
+        viewObject_ = py::cast(view.release(), py::return_value_policy::take_ownership);
+    }
     ~PythonLaw() override {
         py::gil_scoped_acquire acquire;  // the objects are released with the GIL, from whichever thread
         compute_ = py::object();
         instance_ = py::object();
+        viewObject_ = py::object();
     }
 
     void calcCommands(const ControlContext& context, std::vector<ActuatorCommand>& commands) override {
         py::gil_scoped_acquire acquire;
         limited_ = false;
-        auto* view = new ContextView(context, who_);
-        py::object handle = py::cast(view, py::return_value_policy::take_ownership);
-        py::object result;
-        try {
-            result = compute_(handle);
-        } catch (py::error_already_set& e) {
-            view->invalidate();
+        view_->point(&context);
+        // compute(ctx) through the vectorcall protocol (no argument tuple).
+        PyObject* returned = PyObject_CallOneArg(compute_.ptr(), viewObject_.ptr());
+        view_->point(nullptr);
+        if (!returned) {
+            py::error_already_set e;
             throw std::runtime_error(who_ + ": compute() raised " + std::string(e.what()));
         }
-        view->invalidate();
+        py::object result = py::reinterpret_steal<py::object>(returned);
         parse(result, context, commands);
     }
     bool wereCommandsLimited() const override { return limited_; }
@@ -82,9 +115,10 @@ private:
     // None (hold), or a dict with one command key and an optional "limited".
     void parse(const py::object& result, const ControlContext& context, std::vector<ActuatorCommand>& commands) {
         if (result.is_none()) return;  // commands preset to HoldForce
-        const std::string at = who_ + ": compute() at sample " + std::to_string(context.sample);
+        // The start of every error message (built only for one).
+        const auto at = [&] { return who_ + ": compute() at sample " + std::to_string(context.sample); };
         if (!py::isinstance<py::dict>(result))
-            throw std::runtime_error(at + " returned a " + std::string(py::str(result.get_type().attr("__name__"))) +
+            throw std::runtime_error(at() + " returned a " + std::string(py::str(result.get_type().attr("__name__"))) +
                                      "; expected None or a dict with one of force, force_increment, displacement, displacement_increment");
         const py::dict d = result.cast<py::dict>();
         const CommandKey* chosen = nullptr;
@@ -99,9 +133,9 @@ private:
             for (const CommandKey& k : commandKeys)
                 if (name == k.name) found = &k;
             if (!found)
-                throw std::runtime_error(at + " returned the key '" + name +
+                throw std::runtime_error(at() + " returned the key '" + name +
                                          "'; expected one of force, force_increment, displacement, displacement_increment, limited");
-            if (chosen) throw std::runtime_error(at + " returned both '" + std::string(chosen->name) + "' and '" + name + "'; give one");
+            if (chosen) throw std::runtime_error(at() + " returned both '" + std::string(chosen->name) + "' and '" + name + "'; give one");
             chosen = found;
             values = py::reinterpret_borrow<py::object>(value);
         }
@@ -113,13 +147,13 @@ private:
         } catch (py::error_already_set&) {
         }
         if (!array || array.ndim() > 1 || array.size() != m)
-            throw std::runtime_error(at + ": '" + chosen->name + "' must be " + std::to_string(m) + " numbers (one per actuator), got " +
+            throw std::runtime_error(at() + ": '" + chosen->name + "' must be " + std::to_string(m) + " numbers (one per actuator), got " +
                                      std::string(py::str(py::repr(values))));
         const Eigen::VectorXd& base = chosen->kind == ActuatorCommand::Kind::Force ? context.lambda() : context.deltaA();
         for (int i = 0; i < m; ++i) {
             const double v = array.data()[i];
             if (!std::isfinite(v))
-                throw std::runtime_error(at + ": '" + chosen->name + "' for actuator " + std::to_string(i) + " (" +
+                throw std::runtime_error(at() + ": '" + chosen->name + "' for actuator " + std::to_string(i) + " (" +
                                          context.observer.actuators[i]->describe() + ") is not finite (" + formatValue(v) + ")");
             commands[i] = {chosen->kind, chosen->increment ? base[i] + v : v};
         }
@@ -127,6 +161,8 @@ private:
 
     std::string who_;
     py::object instance_, compute_;
+    ContextView* view_ = nullptr;  // owned by viewObject_
+    py::object viewObject_;
     bool limited_ = false;
 };
 
@@ -206,34 +242,33 @@ Bridge* theBridge = nullptr;
 }  // namespace
 
 void bindControlLaws(py::module_& m) {
-    using Limit = double ActuatorLimits::*;
     py::class_<ContextView>(m, "ControlContext",
-                            "What a soro.ControlLaw's compute(ctx) sees at a control sample (valid during that call; arrays are "
-                            "read-only copies)")
+                            "What a soro.ControlLaw's compute(ctx) sees at a control sample (valid during that call). Its arrays are "
+                            "read-only and refreshed in place at every sample: copy one to keep it (np.array(ctx.W_ea))")
         .def_property_readonly("sample", [](const ContextView& c) { return c.get().sample; }, "k, the sample's index")
         .def_property_readonly("time", [](const ContextView& c) { return c.get().time; }, "t_k (s)")
         .def_property_readonly("dt", [](const ContextView& c) { return c.get().dt; }, "The sampling period T of the controller (s)")
-        .def_property_readonly("measured", [](const ContextView& c) { return readOnly(asArray(c.get().measured.rows)); },
+        .def_property_readonly("measured", [](ContextView& c) { return c.fill(ContextView::Measured, c.get().measured.rows); },
                                "y_k: the measured effector rows (e, mm)")
         .def_property_readonly("measured_time", [](const ContextView& c) { return c.get().measured.time; }, "When y_k was measured (s)")
-        .def_property_readonly("goal", [](const ContextView& c) { return readOnly(asArray(c.get().goal)); }, "y_d(t_k): the goal rows (e, mm)")
-        .def_property_readonly("W_ea", [](const ContextView& c) { return readOnly(asArray(c.get().Wea())); }, "W_ea (e x m, mm/mN)")
-        .def_property_readonly("W_aa", [](const ContextView& c) { return readOnly(asArray(c.get().Waa())); }, "W_aa (m x m, mm/mN)")
-        .def_property_readonly("J", [](const ContextView& c) { return readOnly(asArray(analyzeJacobian(c.get().Wea(), c.get().Waa()).J)); },
+        .def_property_readonly("goal", [](ContextView& c) { return c.fill(ContextView::Goal, c.get().goal); }, "y_d(t_k): the goal rows (e, mm)")
+        .def_property_readonly("W_ea", [](ContextView& c) { return c.fill(ContextView::Wea, c.get().Wea()); }, "W_ea (e x m, mm/mN)")
+        .def_property_readonly("W_aa", [](ContextView& c) { return c.fill(ContextView::Waa, c.get().Waa()); }, "W_aa (m x m, mm/mN)")
+        .def_property_readonly("J", [](ContextView& c) { return c.fill(ContextView::Jacobian, analyzeJacobian(c.get().Wea(), c.get().Waa()).J); },
                                "J = W_ea W_aa^+ (Eq. 12, e x m, mm/mm)")
-        .def_property_readonly("delta_e", [](const ContextView& c) { return readOnly(asArray(c.get().deltaE())); },
+        .def_property_readonly("delta_e", [](ContextView& c) { return c.fill(ContextView::DeltaE, c.get().deltaE()); },
                                "The model's effector rows (e, mm)")
-        .def_property_readonly("delta_a", [](const ContextView& c) { return readOnly(asArray(c.get().deltaA())); },
+        .def_property_readonly("delta_a", [](ContextView& c) { return c.fill(ContextView::DeltaA, c.get().deltaA()); },
                                "The cables' shortenings delta_a,k (m, mm)")
-        .def_property_readonly("lambda_", [](const ContextView& c) { return readOnly(asArray(c.get().lambda())); },
+        .def_property_readonly("lambda_", [](ContextView& c) { return c.fill(ContextView::Lambda, c.get().lambda()); },
                                "The cables' tensions lambda_k (m, mN); lambda_ because lambda is a Python keyword")
-        .def_property_readonly("delta_a_free", [](const ContextView& c) { return readOnly(asArray(c.get().observer.deltaAFree)); },
+        .def_property_readonly("delta_a_free", [](ContextView& c) { return c.fill(ContextView::DeltaAFree, c.get().observer.deltaAFree); },
                                "delta_a of the free configuration (m, mm)")
-        .def_property_readonly("delta_e_free", [](const ContextView& c) { return readOnly(asArray(c.get().observer.deltaEFree)); },
+        .def_property_readonly("delta_e_free", [](ContextView& c) { return c.fill(ContextView::DeltaEFree, c.get().observer.deltaEFree); },
                                "delta_e of the free configuration (e, mm)")
-        .def_property_readonly("cable_length", [](const ContextView& c) { return readOnly(asArray(c.get().observer.cableLength)); },
+        .def_property_readonly("cable_length", [](ContextView& c) { return c.fill(ContextView::CableLength, c.get().observer.cableLength); },
                                "The cables' lengths (m, mm)")
-        .def_property_readonly("effector_weight", [](const ContextView& c) { return readOnly(asArray(c.get().observer.effectorWeight)); },
+        .def_property_readonly("effector_weight", [](ContextView& c) { return c.fill(ContextView::EffectorWeight, c.get().observer.effectorWeight); },
                                "The PositionEffectors' weight of each row (e)")
         .def_property_readonly("saturated", [](const ContextView& c) { return readOnly(asArray(c.get().observer.saturated)); },
                                "Per actuator: the solver held it at a limit at sample k (m, bool)")
@@ -242,18 +277,18 @@ void bindControlLaws(py::module_& m) {
                                    for (const CableBase* a : c.get().observer.actuators) paths.push_back(a->getPath());
                                    return paths;
                                }, "The actuators' paths, in the arrays' order")
-        .def_property_readonly("min_force", [](const ContextView& c) { return c.limit(static_cast<Limit>(&ActuatorLimits::minForce)); },
+        .def_property_readonly("min_force", [](ContextView& c) { return c.limit(ContextView::MinForce, &ActuatorLimits::minForce); },
                                "minForce of each actuator (m, mN; -inf when not given)")
-        .def_property_readonly("max_force", [](const ContextView& c) { return c.limit(static_cast<Limit>(&ActuatorLimits::maxForce)); },
+        .def_property_readonly("max_force", [](ContextView& c) { return c.limit(ContextView::MaxForce, &ActuatorLimits::maxForce); },
                                "maxForce of each actuator (m, mN; inf when not given)")
         .def_property_readonly("min_displacement",
-                               [](const ContextView& c) { return c.limit(static_cast<Limit>(&ActuatorLimits::minDisplacement)); },
+                               [](ContextView& c) { return c.limit(ContextView::MinDisplacement, &ActuatorLimits::minDisplacement); },
                                "-maxNegativeDisp of each actuator (m, mm)")
         .def_property_readonly("max_displacement",
-                               [](const ContextView& c) { return c.limit(static_cast<Limit>(&ActuatorLimits::maxDisplacement)); },
+                               [](ContextView& c) { return c.limit(ContextView::MaxDisplacement, &ActuatorLimits::maxDisplacement); },
                                "maxPositiveDisp of each actuator (m, mm)")
         .def_property_readonly("max_displacement_variation",
-                               [](const ContextView& c) { return c.limit(static_cast<Limit>(&ActuatorLimits::maxDisplacementVariation)); },
+                               [](ContextView& c) { return c.limit(ContextView::MaxDisplacementVariation, &ActuatorLimits::maxDisplacementVariation); },
                                "maxDispVariation of each actuator (m, mm per sample)");
 
     theBridge = new Bridge();  // lives as long as the process; its Python objects are cleared at exit

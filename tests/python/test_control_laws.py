@@ -131,13 +131,14 @@ def test_a_law_going_wrong_during_a_run_raises_run_error(tmp_path, body, message
 
 
 def test_the_context_is_what_the_constraint_solver_computed(tmp_path):
-    # A law recording its contexts: at every sample they are the ConstraintSolver's constraint
-    # space (read through constraint_space after each step), read-only, and dead after compute().
+    # A law recording its contexts (copies: the context's arrays are refreshed in place): at every
+    # sample they are the ConstraintSolver's constraint space (read through constraint_space after
+    # each step), read-only, and the context is dead after compute().
     source = ("class Law(soro.ControlLaw):\n"
               "    seen = []\n"
               "    def compute(self, ctx):\n"
-              "        Law.seen.append((ctx.sample, ctx.W_ea, ctx.W_aa, ctx.lambda_, ctx.delta_a, ctx.delta_e, ctx.measured,\n"
-              "                         ctx.J, ctx.max_force, ctx.actuators, ctx))\n"
+              "        Law.seen.append((ctx.sample, *(np.array(a) for a in (ctx.W_ea, ctx.W_aa, ctx.lambda_, ctx.delta_a,\n"
+              "                         ctx.delta_e, ctx.measured, ctx.J, ctx.max_force)), ctx.actuators, ctx, ctx.W_ea))\n"
               "        return {'displacement_increment': np.full(3, 0.01)}\n")
     path = law_scene(tmp_path, source)
     sim = soro.Simulation(soro.load(str(path)))
@@ -148,12 +149,14 @@ def test_the_context_is_what_the_constraint_solver_computed(tmp_path):
     sim.finish()
     seen = sys.modules["soro_law_law"].Law.seen
     assert [s[0] for s in seen] == [0, 1, 2, 3, 4]
-    for (k, Wea, Waa, lam, da, de, y, J, max_force, actuators, ctx), space in zip(seen[1:], spaces):
+    for (k, Wea, Waa, lam, da, de, y, J, max_force, actuators, ctx, live), space in zip(seen[1:], spaces):
         assert k == space["sample"]
         for mine, theirs in ((Wea, space["W_ea"]), (Waa, space["W_aa"]), (lam, space["lambda"]), (da, space["delta_a"]),
                              (de, space["delta_e"]), (y, space["delta_e"]), (J, space["J"])):
-            assert np.array_equal(mine, theirs) and not mine.flags.writeable
+            assert np.array_equal(mine, theirs)
         assert np.all(np.isinf(max_force)) and actuators == space["actuators"]
+        # The same read-only array at every sample, holding the last sample's values.
+        assert live is seen[-1][-1] and not live.flags.writeable and np.array_equal(live, seen[-1][1])
         with pytest.raises(ValueError, match="valid only during the compute"):
             ctx.W_ea
     # The increments were applied: delta_a grows by 0.01 mm per sample.
