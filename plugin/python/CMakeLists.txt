@@ -39,12 +39,17 @@ target_compile_options(soro_python_embed PRIVATE -Wall -Wextra)
 add_dependencies(soro_python soro_python_embed)
 install(TARGETS soro_python_embed LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
-# The package's Python files, copied next to the module at every build.
-set(soro_python_files __init__.py)
+# The package's Python files, copied next to the module whenever they change.
+set(soro_python_files __init__.py env.py)
+set(soro_python_copies)
 foreach(file ${soro_python_files})
-  add_custom_command(TARGET soro_python POST_BUILD
-    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/soro/${file} ${SORO_PYTHON_DIR}/${file})
+  add_custom_command(OUTPUT ${SORO_PYTHON_DIR}/${file}
+    COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/soro/${file} ${SORO_PYTHON_DIR}/${file}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/soro/${file})
+  list(APPEND soro_python_copies ${SORO_PYTHON_DIR}/${file})
 endforeach()
+add_custom_target(soro_python_files ALL DEPENDS ${soro_python_copies})
+add_dependencies(soro_python soro_python_files)
 
 # For tests/python: the interpreter the module was built for.
 set_property(GLOBAL PROPERTY SORO_PYTHON_EXECUTABLE ${Python_EXECUTABLE})

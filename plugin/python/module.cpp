@@ -2,6 +2,8 @@
 // loading scenes with the CLI's diagnostics, running them, and the state of their soft bodies as
 // numpy arrays. The GIL is released while soro computes.
 #include "constraint/ConstraintSolver.h"
+#include "control/Controller.h"
+#include "control/Goal.h"
 #include "constraint/JacobianAnalysis.h"
 #include "fem/PseudoInverse.h"
 #include "core/Scene.h"
@@ -149,6 +151,30 @@ public:
     }
     void clearCommands() { commands_.clear(); }
 
+    // The goal rows y_d (mm) of the controller at path for its next control samples (None: its
+    // goal link again), as ControllerTask::setGoal.
+    void setGoal(const std::string& path, const std::optional<Eigen::VectorXd>& rows) {
+        const auto* controller = &findComponentAs<soro::Controller>(scene_, path, "controller");
+        if (rows) {
+            const long expected = controller->getSolver().getEffectorRowCount();
+            if (rows->size() != expected)
+                throw py::value_error("set_goal: " + controller->describe() + " controls " + std::to_string(expected) + " effector rows, got " +
+                                      std::to_string(rows->size()) + " values");
+            for (Eigen::Index i = 0; i < rows->size(); ++i)
+                if (!std::isfinite((*rows)[i]))
+                    throw py::value_error("set_goal: row " + std::to_string(i) + " of the goal of " + controller->describe() +
+                                          " is not finite (" + soro::formatValue((*rows)[i]) + ")");
+        }
+        goals_[controller] = rows;
+        if (simulation_.isRunning()) applyCommands(simulation_);
+    }
+    // Begins a run without taking a sample beyond the current one (its constraint space and
+    // state are then those of the current sample); step() continues it.
+    void start(std::optional<std::string> output, bool quiet) {
+        if (simulation_.isRunning()) throw py::value_error("start: a run into '" + output_ + "' is in progress; finish() it first");
+        begin(output, quiet);
+    }
+
     // The constraint space of the ConstraintSolver at path at the last sample of the current or
     // last run (ConstraintSpace.h), as arrays.
     py::dict constraintSpace(const std::string& path) const {
@@ -211,6 +237,11 @@ private:
             if (!task) throw std::runtime_error(solver->describe() + " has no sample task in this run");
             task->setCommand(index, command);
         }
+        for (const auto& [controller, rows] : goals_) {
+            auto* task = dynamic_cast<soro::ControllerTask*>(simulation.findTask(*controller));
+            if (!task) throw std::runtime_error(controller->describe() + " has no sample task in this run");
+            task->setGoal(rows);
+        }
     }
 
     const soro::MechanicalObject& findMechanicalObject(const std::string& path) const {
@@ -230,6 +261,7 @@ private:
     soro::Scene& scene_;
     soro::Simulation simulation_;
     std::map<const soro::CableBase*, soro::ActuatorCommand> commands_;
+    std::map<const soro::Controller*, std::optional<Eigen::VectorXd>> goals_;
     std::string output_;  // of the current or last run
 };
 
@@ -276,7 +308,46 @@ PYBIND11_MODULE(_soro, m) {
 
     py::class_<soro::Scene>(m, "Scene", "A loaded scene (soro.load)")
         .def_property_readonly("name", &soro::Scene::getName, "The scene's name (its file's stem)")
-        .def_property_readonly("dt", &soro::Scene::getSamplePeriod, "The sample period (s)");
+        .def_property_readonly("dt", &soro::Scene::getSamplePeriod, "The sample period (s)")
+        .def("constraint_solvers", [](const soro::Scene& scene) {
+                 std::vector<std::string> paths;
+                 for (const soro::Component* c : scene.getComponents())
+                     if (dynamic_cast<const soro::ConstraintSolver*>(c)) paths.push_back(c->getPath());
+                 return paths;
+             }, "The paths of the scene's ConstraintSolvers")
+        .def("actuator_limits", [](const soro::Scene& scene, const std::string& path) {
+                 const auto& solver = findComponentAs<soro::ConstraintSolver>(scene, path, "ConstraintSolver");
+                 const auto& actuators = solver.getActuators();
+                 const auto n = static_cast<Eigen::Index>(actuators.size());
+                 Eigen::VectorXd minForce(n), maxForce(n), minDisplacement(n), maxDisplacement(n), variation(n);
+                 std::vector<std::string> paths;
+                 for (Eigen::Index i = 0; i < n; ++i) {
+                     const soro::fem::ActuatorLimits l = actuators[static_cast<size_t>(i)]->getLimits();
+                     minForce[i] = l.minForce, maxForce[i] = l.maxForce, minDisplacement[i] = l.minDisplacement;
+                     maxDisplacement[i] = l.maxDisplacement, variation[i] = l.maxDisplacementVariation;
+                     paths.push_back(actuators[static_cast<size_t>(i)]->getPath());
+                 }
+                 py::dict d;
+                 d["actuators"] = paths;
+                 d["min_force"] = asArray(minForce);
+                 d["max_force"] = asArray(maxForce);
+                 d["min_displacement"] = asArray(minDisplacement);
+                 d["max_displacement"] = asArray(maxDisplacement);
+                 d["max_displacement_variation"] = asArray(variation);
+                 return d;
+             }, py::arg("path"),
+             "The limits of the cables of the ConstraintSolver at path, in its order: actuators (paths), min_force, max_force "
+             "(mN), min_displacement (-maxNegativeDisp), max_displacement (maxPositiveDisp, mm), max_displacement_variation "
+             "(mm per sample); infinite where not given")
+        .def("goal_positions", [](const soro::Scene& scene, const std::string& path, double time) {
+                 const auto& goal = findComponentAs<soro::Goal>(scene, path, "goal (EffectorGoal, CircleTrajectory, WaypointTrajectory)");
+                 const std::vector<soro::Vec3> points = goal.calcPositions(time);
+                 Eigen::VectorXd flat(3 * static_cast<Eigen::Index>(points.size()));
+                 for (size_t i = 0; i < points.size(); ++i)
+                     for (int j = 0; j < 3; ++j) flat[3 * static_cast<Eigen::Index>(i) + j] = points[i][j];
+                 return asArray(flat, 3);
+             }, py::arg("path"), py::arg("time") = 0.0,
+             "The positions (n x 3, mm) of the goal component at path at time (s): World, or offsets from the start with origin='start'");
 
     m.def("load", &load, py::arg("path"), py::arg("set") = py::none(), py::arg("plugins") = std::vector<std::string>{},
           "Loads a scene file; set={'Robot/fem.youngModulus': 150, ...} overrides attributes as `soro run --set` does; "
@@ -311,6 +382,12 @@ PYBIND11_MODULE(_soro, m) {
              "The command of the cable at path from the next run() on: displacement= (shortening target, mm) or force= "
              "(tension, mN), within the cable's limits as its own value would be; a controller of the scene overrides it")
         .def("clear_commands", &PySimulation::clearCommands, "Back to the scene's own cable commands from the next run()")
+        .def("set_goal", &PySimulation::setGoal, py::arg("path"), py::arg("rows"),
+             "The goal rows y_d (mm, one per effector row) of the controller at path from its next control sample on (in a run "
+             "in progress, or from the next run); None: the controller's goal link again")
+        .def("start", &PySimulation::start, py::arg("output") = py::none(), py::arg("quiet") = true,
+             "Begins a run (outputs into output, default soro-out/<scene name>) taking only the current sample: its state and "
+             "constraint space are then readable before step() continues it")
         .def("constraint_space", &PySimulation::constraintSpace, py::arg("path"),
              "The constraint space of the ConstraintSolver at path at the last sample run: W_aa (m x m, mm/mN), W_ea (e x m), "
              "delta_a_free, delta_e_free, delta_a (mm), delta_e (mm), lambda (mN), cable_length (mm), effector_goal, saturated, "

@@ -161,3 +161,36 @@ def test_the_context_is_what_the_constraint_solver_computed(tmp_path):
             ctx.W_ea
     # The increments were applied: delta_a grows by 0.01 mm per sample.
     assert np.allclose(np.diff([s[4] for s in seen[1:]], axis=0), 0.01, atol=1e-6)
+
+
+def test_set_goal_moves_a_controllers_goal(tmp_path):
+    # The PI beam's goal moved by (0, 0.5, -0.5) mm from Python: the tip goes there instead.
+    scene = soro.load(str(EXAMPLES / "python" / "pi_beam.xml"))
+    nominal = scene.goal_positions("Beam/goal").ravel()
+    sim = soro.Simulation(scene)
+    goal = nominal + [0, 0.5, -0.5]
+    sim.set_goal("Beam/controller", goal)
+    sim.run(samples=100, output=str(tmp_path / "moved"))
+    assert np.abs(sim.constraint_space("Beam/constraints")["delta_e"] - goal).max() < 1e-9
+    # None: the goal link again, within a run in progress too.
+    sim.reset()
+    sim.start(output=str(tmp_path / "back"))
+    sim.set_goal("Beam/controller", None)
+    sim.step(samples=100)
+    assert np.abs(sim.constraint_space("Beam/constraints")["delta_e"] - nominal).max() < 1e-9
+    sim.finish()
+    with pytest.raises(ValueError, match="controls 3 effector rows, got 2 values"):
+        sim.set_goal("Beam/controller", [1, 2])
+    with pytest.raises(ValueError, match="row 1 of the goal of PythonController 'controller' is not finite"):
+        sim.set_goal("Beam/controller", [1, np.nan, 2])
+    with pytest.raises(TypeError, match="is a EffectorGoal, not a controller"):
+        sim.set_goal("Beam/goal", goal)
+
+
+def test_the_scenes_solvers_and_limits(tmp_path):
+    scene = soro.load(str(EXAMPLES / "python" / "pi_beam.xml"), set=SATURATING)
+    assert scene.constraint_solvers() == ["/Beam/constraints"]
+    limits = scene.actuator_limits("Beam/constraints")
+    assert limits["actuators"] == ["/Beam/A/a", "/Beam/B/b", "/Beam/C/c"]
+    assert limits["max_displacement_variation"][0] == 0.02 and np.isinf(limits["max_displacement_variation"][1])
+    assert limits["max_displacement"][1] == 0.3 and np.isinf(limits["max_force"]).all()

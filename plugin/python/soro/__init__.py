@@ -47,4 +47,6 @@ class ControlLaw:
 
 from ._soro import ControlContext, RunError, Scene, Simulation, load, pinv  # noqa: E402  (SceneError, ControlLaw first: _soro uses them)
 
-__all__ = ["ControlContext", "ControlLaw", "RunError", "Scene", "SceneError", "Simulation", "load", "pinv"]
+from .env import Env  # noqa: E402
+
+__all__ = ["ControlContext", "ControlLaw", "Env", "RunError", "Scene", "SceneError", "Simulation", "load", "pinv"]
