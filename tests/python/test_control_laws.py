@@ -194,3 +194,13 @@ def test_the_scenes_solvers_and_limits(tmp_path):
     assert limits["actuators"] == ["/Beam/A/a", "/Beam/B/b", "/Beam/C/c"]
     assert limits["max_displacement_variation"][0] == 0.02 and np.isinf(limits["max_displacement_variation"][1])
     assert limits["max_displacement"][1] == 0.3 and np.isinf(limits["max_force"]).all()
+
+
+def test_the_sweep_example_ranks_its_variants(tmp_path):
+    result = subprocess.run([sys.executable, str(EXAMPLES / "python" / "sweep.py")], capture_output=True, text=True,
+                            env={**os.environ, "PYTHONPATH": os.environ.get("PYTHONPATH", "")})
+    assert result.returncode == 0, result.stderr
+    rows = [line.split() for line in result.stdout.splitlines()[1:]]
+    assert len(rows) == 6
+    sigma = [float(r[1]) for r in rows]
+    assert sigma == sorted(sigma, reverse=True) and all(float(r[3]) > 0 for r in rows)  # ranked; every cable pulls
