@@ -40,6 +40,8 @@ def test_the_spaces_come_from_the_scene(env):
     assert np.all(np.abs(parts["goal"] - nominal) <= [10, 10, 5]) and not np.array_equal(parts["goal"], nominal)
     assert info["error"] == pytest.approx(np.linalg.norm(parts["delta_e"] - parts["goal"]))
     assert np.array_equal(parts["lambda"], np.zeros(4))
+    # The effector rows are the mapped effector point's position.
+    assert np.array_equal(env.simulation.positions("Diamond/Effector/points").ravel(), parts["delta_e"])
 
 
 def test_a_random_policy_runs_1000_steps_and_seeds_reproduce_episodes(env):
