@@ -5,6 +5,7 @@ import os
 import pathlib
 import subprocess
 import sys
+import threading
 
 import numpy as np
 import pytest
@@ -204,3 +205,19 @@ def test_the_sweep_example_ranks_its_variants(tmp_path):
     assert len(rows) == 6
     sigma = [float(r[1]) for r in rows]
     assert sigma == sorted(sigma, reverse=True) and all(float(r[3]) > 0 for r in rows)  # ranked; every cable pulls
+
+
+def test_python_laws_in_parallel_threads_give_the_runs_of_one_thread(tmp_path):
+    # Three PI-beam runs at once (each law takes the GIL at its samples, soro releases it between):
+    # each writes the file of the run made alone.
+    def one(output):
+        soro.Simulation(soro.load(str(EXAMPLES / "python" / "pi_beam.xml"))).run(samples=200, output=str(output))
+
+    threads = [threading.Thread(target=one, args=(tmp_path / f"thread{i}",)) for i in range(3)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    one(tmp_path / "alone")
+    alone = (tmp_path / "alone" / "control.csv").read_bytes()
+    assert all((tmp_path / f"thread{i}" / "control.csv").read_bytes() == alone for i in range(3))
