@@ -1,6 +1,7 @@
 # soro_fem: tetrahedral force fields and masses (pure numerics: Eigen only, built with NDEBUG).
 soro_numerics_library(soro_fem
   BoxMesh.cpp
+  CavityVolume.cpp
   Material.cpp
   TetElements.cpp
   TetForceField.cpp

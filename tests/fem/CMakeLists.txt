@@ -14,6 +14,7 @@ soro_add_numerics_test(fem_tests soro_fem
   test_newton.cpp
   test_constraint_math.cpp
   test_exact_jacobian.cpp
+  test_cavity_volume.cpp
 )
 # test_sparse_solver.cpp calls libgomp directly (a parallel region that is not CHOLMOD's).
 target_link_libraries(fem_tests PRIVATE gomp)

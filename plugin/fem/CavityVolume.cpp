@@ -1,0 +1,88 @@
+#include "fem/CavityVolume.h"
+
+#include <Eigen/Geometry>
+
+#include <map>
+#include <utility>
+
+namespace soro::fem {
+
+namespace {
+
+Eigen::Vector3d node(const Eigen::VectorXd& x, int i) { return x.segment<3>(3 * i); }
+
+// [v]_x: the matrix of u -> v x u.
+Eigen::Matrix3d cross(const Eigen::Vector3d& v) {
+    Eigen::Matrix3d m;
+    m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+    return m;
+}
+
+}  // namespace
+
+double calcCavityVolume(const std::vector<Triangle>& triangles, const Eigen::VectorXd& x) {
+    double sixV = 0;
+    for (const Triangle& t : triangles) sixV += node(x, t[0]).dot(node(x, t[1]).cross(node(x, t[2])));
+    return sixV / 6.0;
+}
+
+Eigen::VectorXd calcCavityVolumeGradient(const std::vector<Triangle>& triangles, const Eigen::VectorXd& x) {
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(x.size());
+    for (const Triangle& t : triangles)
+        for (int k = 0; k < 3; ++k) {
+            const int a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3];
+            g.segment<3>(3 * a) += node(x, b).cross(node(x, c)) / 6.0;
+        }
+    return g;
+}
+
+void addCavityVolumeHessian(const std::vector<Triangle>& triangles, const Eigen::VectorXd& x, double scale, Eigen::MatrixXd& H) {
+    for (const Triangle& t : triangles)
+        for (int k = 0; k < 3; ++k) {
+            const int a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3];
+            // d(x_b x x_c)/dx_b = -[x_c]_x, d(x_b x x_c)/dx_c = [x_b]_x
+            H.block<3, 3>(3 * a, 3 * b) -= scale / 6.0 * cross(node(x, c));
+            H.block<3, 3>(3 * a, 3 * c) += scale / 6.0 * cross(node(x, b));
+        }
+}
+
+SurfaceCheck checkClosedSurface(const std::vector<Triangle>& triangles) {
+    SurfaceCheck check;
+    std::map<std::pair<int, int>, int> directed;  // (i, j) -> how many triangles traverse i -> j
+    for (const Triangle& t : triangles) {
+        if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) {
+            ++check.degenerateTriangles;
+            continue;
+        }
+        for (int k = 0; k < 3; ++k) ++directed[{t[k], t[(k + 1) % 3]}];
+    }
+    std::string open, inconsistent, nonManifold;
+    auto note = [](std::string& list, int& count, int i, int j) {
+        if (++count <= 3) list += (list.empty() ? "" : ", ") + std::to_string(i) + "-" + std::to_string(j);
+    };
+    for (const auto& [edge, count] : directed) {
+        const auto [i, j] = edge;
+        const auto reverse = directed.find({j, i});
+        const int back = reverse == directed.end() ? 0 : reverse->second;
+        if (count + back > 2) {
+            if (i < j) note(nonManifold, check.nonManifoldEdges, i, j);
+        } else if (count == 2) {
+            note(inconsistent, check.inconsistentEdges, i, j);
+        } else if (back == 0) {
+            note(open, check.openEdges, i, j);
+        }
+    }
+    check.closed = check.openEdges == 0;
+    check.consistent = check.inconsistentEdges == 0 && check.nonManifoldEdges == 0;
+    auto add = [&](int count, const std::string& what, const std::string& list) {
+        if (count == 0) return;
+        check.describe += (check.describe.empty() ? "" : "; ") + std::to_string(count) + " " + what + (list.empty() ? "" : " (" + list + (count > 3 ? ", ..." : "") + ")");
+    };
+    add(check.openEdges, "open edges used by one triangle only", open);
+    add(check.inconsistentEdges, "edges two triangles traverse the same way (their orientations disagree)", inconsistent);
+    add(check.nonManifoldEdges, "edges shared by more than two triangles", nonManifold);
+    add(check.degenerateTriangles, "degenerate triangles (a repeated node)", "");
+    return check;
+}
+
+}  // namespace soro::fem
