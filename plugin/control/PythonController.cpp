@@ -58,12 +58,7 @@ PythonBridge& requirePythonBridge() {
     return *bridge;
 }
 
-std::string PythonController::getResolvedFile() const {
-    std::filesystem::path path = file.get();
-    const SourceLocation& where = file.getLocation();
-    if (path.is_relative() && where.line > 0) path = std::filesystem::path(where.file).parent_path() / path;
-    return path.string();
-}
+std::string PythonController::getResolvedFile() const { return file.getLocation().resolvePath(file.get()); }
 
 void PythonController::init(Scene& scene) {
     Controller::init(scene);

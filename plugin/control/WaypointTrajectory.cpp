@@ -4,7 +4,6 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -39,12 +38,7 @@ bool parseNumber(const std::string& text, double& out) {
 
 }  // namespace
 
-std::string WaypointTrajectory::getResolvedPath() const {
-    std::filesystem::path path = file.get();
-    const SourceLocation& where = file.getLocation();
-    if (path.is_relative() && where.line > 0) path = std::filesystem::path(where.file).parent_path() / path;
-    return path.string();
-}
+std::string WaypointTrajectory::getResolvedPath() const { return file.getLocation().resolvePath(file.get()); }
 
 void WaypointTrajectory::init(Scene&) {
     const std::string path = getResolvedPath();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <filesystem>
 
 namespace soro {
 
@@ -9,6 +10,12 @@ std::string SourceLocation::str() const {
     if (file.empty()) return "<command line>";
     if (line <= 0) return file;
     return file + ":" + std::to_string(line) + ":" + std::to_string(column);
+}
+
+std::string SourceLocation::resolvePath(const std::string& path) const {
+    const std::filesystem::path p = path;
+    if (p.is_relative() && line > 0) return (std::filesystem::path(file).parent_path() / p).string();
+    return p.string();
 }
 
 std::string Diagnostic::str() const {

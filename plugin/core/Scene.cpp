@@ -169,10 +169,7 @@ private:
         std::string path;
         SourceLocation where = element.location;
         if (const AttributeDesc* given = element.findAttribute("path")) {
-            fs::path p = given->value;
-            if (p.is_relative() && !given->location.file.empty() && given->location.line > 0)
-                p = fs::path(given->location.file).parent_path() / p;
-            path = p.string();
+            path = given->location.resolvePath(given->value);
             where = given->location;
         } else {
             std::vector<std::string> tried;

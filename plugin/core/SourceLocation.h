@@ -12,6 +12,9 @@ struct SourceLocation {
 
     // "file:line:col", "file" or "<command line>" as compilers print it.
     std::string str() const;
+    // A file path written here (an attribute's value): a relative one is relative to the directory
+    // of this file when the location is in a file (line > 0), else (the command line) as given.
+    std::string resolvePath(const std::string& path) const;
 };
 
 }  // namespace soro

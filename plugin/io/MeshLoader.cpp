@@ -3,8 +3,6 @@
 #include "core/Scene.h"
 #include "mesh/MeshReader.h"
 
-#include <filesystem>
-
 namespace soro {
 
 std::vector<int> flattenTetrahedra(const std::vector<fem::Tet>& tets) {
@@ -21,12 +19,7 @@ std::vector<int> flattenTriangles(const std::vector<std::array<int, 3>>& triangl
     return flat;
 }
 
-std::string MeshLoader::getResolvedPath() const {
-    std::filesystem::path path = filename.get();
-    const SourceLocation& where = filename.getLocation();
-    if (path.is_relative() && where.line > 0) path = std::filesystem::path(where.file).parent_path() / path;
-    return path.string();
-}
+std::string MeshLoader::getResolvedPath() const { return filename.getLocation().resolvePath(filename.get()); }
 
 void MeshLoader::init(Scene& scene) {
     mesh::VolumeMesh mesh;
