@@ -1,6 +1,8 @@
 #pragma once
 // Eigen values as numpy arrays for the soro Python module (copies: soro's values change at every
 // sample, and a view would change, or dangle, under the Python code holding it).
+#include "fem/Actuation.h"
+
 #include <Eigen/Core>
 #include <pybind11/numpy.h>
 
@@ -30,6 +32,12 @@ inline pybind11::array_t<bool> asArray(const std::vector<bool>& values) {
     pybind11::array_t<bool> out(static_cast<pybind11::ssize_t>(values.size()));
     std::copy(values.begin(), values.end(), out.mutable_data());
     return out;
+}
+// One limit of every actuator (e.g. &fem::ActuatorLimits::maxForce), in the actuators' order.
+inline Eigen::VectorXd limitColumn(const std::vector<fem::ActuatorLimits>& limits, double fem::ActuatorLimits::*field) {
+    Eigen::VectorXd values(static_cast<Eigen::Index>(limits.size()));
+    for (size_t i = 0; i < limits.size(); ++i) values[static_cast<Eigen::Index>(i)] = limits[i].*field;
+    return values;
 }
 // The same array, made read-only (numpy's writeable flag off): values soro gives, not soro's to set.
 template <class T, int Flags>

@@ -29,11 +29,11 @@ target_compile_options(soro_python PRIVATE -Wall -Wextra)
 
 # The interpreter embedded in `soro run` for PythonController (control/PythonController.h),
 # loaded at run time from libsoro's directory; libsoro itself does not link Python.
-set(soro_python_site lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages)
+set(soro_python_site_subdir python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages)
+set(soro_python_site lib/${soro_python_site_subdir})
 add_library(soro_python_embed SHARED embed.cpp)
 target_link_libraries(soro_python_embed PRIVATE pybind11::embed ${CMAKE_DL_LIBS})
-target_compile_definitions(soro_python_embed PRIVATE
-  SORO_PYTHON_SITE_SUBDIR="python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages")
+target_compile_definitions(soro_python_embed PRIVATE SORO_PYTHON_SITE_SUBDIR="${soro_python_site_subdir}")
 set_target_properties(soro_python_embed PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
 target_compile_options(soro_python_embed PRIVATE -Wall -Wextra)
 add_dependencies(soro_python soro_python_embed)

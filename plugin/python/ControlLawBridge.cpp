@@ -49,12 +49,7 @@ public:
     }
     py::array fill(Field field, const Eigen::MatrixXd& values) { return fill(field, values.data(), values.rows(), values.cols()); }
     py::array fill(Field field, const Eigen::VectorXd& values) { return fill(field, values.data(), values.size(), 0); }
-    py::array limit(Field field, double ActuatorLimits::*member) {
-        const std::vector<ActuatorLimits>& limits = get().limits;
-        Eigen::VectorXd values(static_cast<Eigen::Index>(limits.size()));
-        for (size_t i = 0; i < limits.size(); ++i) values[static_cast<Eigen::Index>(i)] = limits[i].*member;
-        return fill(field, values);
-    }
+    py::array limit(Field field, double ActuatorLimits::*member) { return fill(field, limitColumn(get().limits, member)); }
 
 private:
     struct Slot {

@@ -25,6 +25,7 @@
 
 namespace py = pybind11;
 using soro::python::asArray;
+using soro::python::limitColumn;
 
 namespace {
 
@@ -317,23 +318,20 @@ PYBIND11_MODULE(_soro, m) {
              }, "The paths of the scene's ConstraintSolvers")
         .def("actuator_limits", [](const soro::Scene& scene, const std::string& path) {
                  const auto& solver = findComponentAs<soro::ConstraintSolver>(scene, path, "ConstraintSolver");
-                 const auto& actuators = solver.getActuators();
-                 const auto n = static_cast<Eigen::Index>(actuators.size());
-                 Eigen::VectorXd minForce(n), maxForce(n), minDisplacement(n), maxDisplacement(n), variation(n);
                  std::vector<std::string> paths;
-                 for (Eigen::Index i = 0; i < n; ++i) {
-                     const soro::fem::ActuatorLimits l = actuators[static_cast<size_t>(i)]->getLimits();
-                     minForce[i] = l.minForce, maxForce[i] = l.maxForce, minDisplacement[i] = l.minDisplacement;
-                     maxDisplacement[i] = l.maxDisplacement, variation[i] = l.maxDisplacementVariation;
-                     paths.push_back(actuators[static_cast<size_t>(i)]->getPath());
+                 std::vector<soro::fem::ActuatorLimits> limits;
+                 for (const soro::CableBase* cable : solver.getActuators()) {
+                     paths.push_back(cable->getPath());
+                     limits.push_back(cable->getLimits());
                  }
+                 using L = soro::fem::ActuatorLimits;
                  py::dict d;
                  d["actuators"] = paths;
-                 d["min_force"] = asArray(minForce);
-                 d["max_force"] = asArray(maxForce);
-                 d["min_displacement"] = asArray(minDisplacement);
-                 d["max_displacement"] = asArray(maxDisplacement);
-                 d["max_displacement_variation"] = asArray(variation);
+                 d["min_force"] = asArray(limitColumn(limits, &L::minForce));
+                 d["max_force"] = asArray(limitColumn(limits, &L::maxForce));
+                 d["min_displacement"] = asArray(limitColumn(limits, &L::minDisplacement));
+                 d["max_displacement"] = asArray(limitColumn(limits, &L::maxDisplacement));
+                 d["max_displacement_variation"] = asArray(limitColumn(limits, &L::maxDisplacementVariation));
                  return d;
              }, py::arg("path"),
              "The limits of the cables of the ConstraintSolver at path, in its order: actuators (paths), min_force, max_force "

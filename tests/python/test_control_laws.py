@@ -80,7 +80,7 @@ def law_scene(tmp_path, law_source, controller='file="law.py" class="Law"'):
     return path
 
 
-def controller_column(path):
+def controller_line(path):
     line = next(i for i, text in enumerate(path.read_text().splitlines(), 1) if "PythonController" in text)
     return line
 
@@ -103,7 +103,7 @@ def test_a_bad_law_is_a_scene_error_at_its_attribute(tmp_path, controller, attri
     with pytest.raises(soro.SceneError) as error:
         soro.load(str(path))
     e = error.value
-    line = controller_column(path)
+    line = controller_line(path)
     assert e.file == str(path) and e.line == line and message in e.message
     assert e.column == path.read_text().splitlines()[line - 1].index(attribute + "=") + 1
 

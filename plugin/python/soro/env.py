@@ -56,7 +56,7 @@ class Env:
             raise ValueError(f"Env: ConstraintSolver '{self.solver}' drives no cable")
         if space["delta_e"].size == 0:
             raise ValueError(f"Env: ConstraintSolver '{self.solver}' has no PositionEffector: the reward needs one")
-        self.action_low, self.action_high = self._limits(space)
+        self.action_low, self.action_high = self._limits()
         e, m = space["delta_e"].size, len(self.actuators)
         self.observation_slices = {"delta_e": slice(0, e), "goal": slice(e, 2 * e), "cable_length": slice(2 * e, 2 * e + m),
                                    "lambda": slice(2 * e + m, 2 * e + 2 * m)}
@@ -81,7 +81,7 @@ class Env:
                              "solver= the path of the one whose cables the actions drive")
         return solvers[0]
 
-    def _limits(self, space):
+    def _limits(self):
         limits = self.scene.actuator_limits(self.solver)
         low, high = limits["min_displacement"], limits["max_displacement"]
         for path, lo, hi in zip(self.actuators, low, high):
