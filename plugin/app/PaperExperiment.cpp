@@ -97,7 +97,7 @@ Outcome runOne(const Experiment& experiment, const ExperimentOptions& options) {
 
         // The CSV, one row per control sample.
         std::vector<std::string> cables;
-        for (const CableBase* a : observer->getActuators()) cables.push_back(a->getName());
+        for (const Actuator* a : observer->getActuators()) cables.push_back(a->getName());
         std::string text = "time,control_time,measured_x,measured_y,measured_z,desired_x,desired_y,desired_z,error_norm,true_x,true_y,true_z,true_error_norm";
         for (const std::string& c : cables) text += "," + c + ".lambda," + c + ".delta_a," + c + ".servo_delta_a";
         text += ",saturated\n";

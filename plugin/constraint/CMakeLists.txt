@@ -1,4 +1,5 @@
 target_sources(soro PRIVATE
+  Actuator.cpp
   BarycentricMapping.cpp
   CableBase.cpp
   ConstraintMonitor.cpp
@@ -10,5 +11,6 @@ target_sources(soro PRIVATE
   JacobianAnalysis.cpp
   PositionEffector.cpp
   registerComponents.cpp
+  SurfacePressureConstraint.cpp
 )
 target_link_libraries(soro PRIVATE nlohmann_json::nlohmann_json)

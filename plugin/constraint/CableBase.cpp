@@ -11,8 +11,7 @@
 namespace soro {
 
 void CableBase::init(Scene& scene) {
-    requireOneConstraintSolver(*this);
-    points_ = ConstraintPoints::find(*this, scene);
+    bindPoints(scene);
     selected_ = selectPoints(*this, indices, points_);
     if (selected_.empty()) fail(indices, "a cable needs at least one point");
     if (hasPullPoint.get() && !pullPoint.isSet()) fail("missing pullPoint (or set hasPullPoint=\"false\")");
@@ -110,14 +109,6 @@ Eigen::VectorXd CableBase::calcPointRow(const Eigen::VectorXd& x) const {
     return onCable;
 }
 
-void CableBase::addRow(const Eigen::VectorXd& x, Eigen::Ref<Eigen::MatrixXd> row) const {
-    const Eigen::VectorXd onCable = calcPointRow(x);
-    // Scatter the cable row onto the whole point set, then map it to the body.
-    Eigen::MatrixXd onPoints = Eigen::MatrixXd::Zero(1, 3 * points_.size());
-    for (size_t k = 0; k < selected_.size(); ++k) onPoints.block<1, 3>(0, 3 * selected_[k]) += onCable.segment<3>(3 * k).transpose();
-    points_.addRowsToBody(onPoints, row);
-}
-
 void CableBase::calcGeometricStiffness(const Eigen::VectorXd& x, double tension, Eigen::Ref<Eigen::MatrixXd> J,
                                        Eigen::Ref<Eigen::MatrixXd> G) const {
     std::vector<Vec3> p;
@@ -128,13 +119,7 @@ void CableBase::calcGeometricStiffness(const Eigen::VectorXd& x, double tension,
         throwZeroLengthSegment(p);
     }
     G *= tension;
-    // J: one 3-row block per cable point, the mapping of that point to the body.
-    J.setZero();
-    for (size_t k = 0; k < selected_.size(); ++k) {
-        Eigen::MatrixXd onPoints = Eigen::MatrixXd::Zero(3, 3 * points_.size());
-        onPoints.block<3, 3>(0, 3 * selected_[k]).setIdentity();
-        points_.addRowsToBody(onPoints, J.middleRows(3 * static_cast<Eigen::Index>(k), 3));
-    }
+    calcPointMap(J);  // one 3-row block per cable point, the mapping of that point to the body
 }
 
 }  // namespace soro

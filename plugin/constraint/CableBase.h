@@ -11,8 +11,7 @@
 // cables are two-sided, give minForce="-1e9" to reproduce SOFA scenes whose idle cables hold their
 // length), -maxNegativeDisp <= delta_a <= maxPositiveDisp, |delta_a(k) - delta_a(k-1)| <=
 // maxDispVariation per sample. Omitted limits are infinite.
-#include "constraint/ConstraintPoints.h"
-#include "fem/Actuation.h"
+#include "constraint/Actuator.h"
 #include "fem/CableGeometry.h"
 
 #include <limits>
@@ -20,10 +19,7 @@
 
 namespace soro {
 
-// What an actuator is asked to do at a sample (Displacement, Force or HoldForce; fem/Actuation.h).
-using ActuatorCommand = fem::ActuatorCommand;
-
-class CableBase : public Component {
+class CableBase : public Actuator {
 public:
     static constexpr double kNoLimit = std::numeric_limits<double>::infinity();
 
@@ -38,36 +34,33 @@ public:
                                   Check().nonNegative()};
 
     void init(Scene& scene) override;
-    const ConstraintPoints& getPoints() const { return points_; }
+    Units getUnits() const override { return {"mN", "mm", "mm"}; }
     double getRestLength() const { return restLength_; }  // L0, mm
-    // calcLength, addRow and calcGeometricStiffness throw std::runtime_error "CableConstraint
+    // calcLength, calcPointRow and calcGeometricStiffness throw std::runtime_error "CableConstraint
     // 'north': zero-length cable segment: points 0 and 1 of MechanicalObject 'points' coincide (at
     // ...)" when two consecutive cable points, or the pull point and the first one, coincide at x.
-    // L(x), delta_a(x) = L0 - L(x) for body positions x (3n).
+    // L(x) for body positions x (3n); delta_a(x) = L0 - L(x).
     double calcLength(const Eigen::VectorXd& x) const;
-    // row (1 x 3n) += H = -dL/dx at x.
-    void addRow(const Eigen::VectorXd& x, Eigen::Ref<Eigen::MatrixXd> row) const;
-    // The same row on the cable's points (3k, point k of getSelectedPoints() at 3k): -dL/dp_k.
-    Eigen::VectorXd calcPointRow(const Eigen::VectorXd& x) const;
-    // The cable's points in its point set, from the pulled end to the anchor.
-    const std::vector<int>& getSelectedPoints() const { return selected_; }
-    // The cable's geometric stiffness lambda d2L/dx2 = J^T G J in factored form: J (3k x 3n) maps
-    // the body DOFs to the k cable points, G = lambda d2L/dp2 (3k x 3k).
+    double calcMeasure(const Eigen::VectorXd& x) const override { return calcLength(x); }
+    double calcDisplacement(const Eigen::VectorXd& x) const override { return restLength_ - calcLength(x); }
+    // H on the cable's points: -dL/dp_k.
+    Eigen::VectorXd calcPointRow(const Eigen::VectorXd& x) const override;
+    // The cable's geometric stiffness lambda d2L/dx2 = J^T G J: J (3k x 3n) maps the body DOFs to
+    // the k cable points, G = lambda d2L/dp2 (3k x 3k).
+    int getGeometricStiffnessRows() const override { return 3 * getCablePointCount(); }
     void calcGeometricStiffness(const Eigen::VectorXd& x, double tension, Eigen::Ref<Eigen::MatrixXd> J,
-                                Eigen::Ref<Eigen::MatrixXd> G) const;
+                                Eigen::Ref<Eigen::MatrixXd> G) const override;
     int getCablePointCount() const { return static_cast<int>(selected_.size()); }
     // The first segment shorter than `fraction` of its rest length at x, described ("points 3 and 4
     // of MechanicalObject 'points' are 0.04 mm apart, 6 mm at rest"), or "" when none is. A segment
     // that short is material between two via points compressed almost to nothing along the cable:
     // the tension pulls the points through each other, where the segment's direction and so the
     // cable's force flip (the SoftRobots Trunk's short cables pulled 30 mm).
-    std::string describeCollapsedSegment(const Eigen::VectorXd& x, double fraction) const;
+    std::string describeCollapsedSegment(const Eigen::VectorXd& x, double fraction) const override;
     // The limits above for the actuation problem (fem/Actuation.h).
-    fem::ActuatorLimits getLimits() const {
+    fem::ActuatorLimits getLimits() const override {
         return {minForce.get(), maxForce.get(), -maxNegativeDisp.get(), maxPositiveDisp.get(), maxDispVariation.get()};
     }
-    // The command at the start of a run.
-    virtual ActuatorCommand getInitialCommand() const = 0;
 
 private:
     struct Segment {
@@ -80,8 +73,6 @@ private:
     // Throws the runtime error of a zero-length segment among the points p.
     [[noreturn]] void throwZeroLengthSegment(const std::vector<Vec3>& p) const;
 
-    ConstraintPoints points_;
-    std::vector<int> selected_;
     std::unique_ptr<fem::CableGeometry> geometry_;
     double restLength_ = 0;
     std::vector<double> restSegments_;  // segment lengths at rest, in cable order (the pull segment first, if any)

@@ -72,19 +72,19 @@ void ConstraintSolver::init(Scene& scene) {
     std::vector<Component*> components;
     collect(*getNode(), components);
     for (Component* c : components) {
-        auto* cable = dynamic_cast<CableBase*>(c);
+        auto* actuator = dynamic_cast<Actuator*>(c);
         auto* effector = dynamic_cast<PositionEffector*>(c);
-        if (!cable && !effector) continue;
+        if (!actuator && !effector) continue;
         scene.requireInitialized(*c);
-        const ConstraintPoints& points = cable ? cable->getPoints() : effector->getPoints();
+        const ConstraintPoints& points = actuator ? actuator->getPoints() : effector->getPoints();
         if (&points.getBody() != &solver_->getBody())
             c->fail("acts on " + points.getBody().describe() + ", not on the body of " + describe() + " (" +
                     solver_->getBody().describe() + ")");
-        if (cable) actuators_.push_back(cable);
+        if (actuator) actuators_.push_back(actuator);
         else effectors_.push_back(effector);
     }
     if (actuators_.empty() && effectors_.empty())
-        fail("found no CableConstraint, CableActuator or PositionEffector in " + getNode()->getPath() + " or below");
+        fail("found no CableConstraint, CableActuator, SurfacePressureConstraint or PositionEffector in " + getNode()->getPath() + " or below");
     if (checkCompliance.get() && (effectors_.empty() || actuators_.empty()))
         fail(checkCompliance, "compares W_ea: needs at least one actuator and one PositionEffector");
     if (complianceTolerance.get() > 0 && (effectors_.empty() || actuators_.empty()))
@@ -97,8 +97,8 @@ void ConstraintSolver::addToSystem(SystemBuilder& builder) {
     initial.deltaA = Eigen::VectorXd::Zero(initial.lambda.size());
     for (size_t i = 0; i < actuators_.size(); ++i) {
         ActuatorCommand c = actuators_[i]->getInitialCommand();
-        if (c.kind == ActuatorCommand::Kind::Force)
-            initial.lambda[i] = std::clamp(c.value, actuators_[i]->minForce.get(), actuators_[i]->maxForce.get());
+        const fem::ActuatorLimits limits = actuators_[i]->getLimits();
+        if (c.kind == ActuatorCommand::Kind::Force) initial.lambda[i] = std::clamp(c.value, limits.minForce, limits.maxForce);
     }
     variable_ = DiscreteState<ConstraintState>::add(builder, initial);
 }
@@ -233,7 +233,7 @@ public:
     void setQuiet(bool quiet) { quiet_ = quiet; }
 
 private:
-    // Cable segments shorter than this fraction of their rest length (CableBase::describeCollapsedSegment).
+    // Cable segments shorter than this fraction of their rest length (Actuator::describeCollapsedSegment).
     static constexpr double kCollapsedFraction = 0.05;
     static constexpr const char* kCollapsedConsequence =
         ": the tension pulls them through each other (the material between them compressed by more than 95 % along the cable), "
@@ -242,7 +242,7 @@ private:
     // x: their indices and "CableConstraint '/Trunk/S2/cable': points ... at rest".
     std::vector<std::pair<size_t, std::string>> findCollapsedSegments(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda) const {
         std::vector<std::pair<size_t, std::string>> found;
-        const std::vector<const CableBase*>& cables = component_.getActuators();
+        const std::vector<const Actuator*>& cables = component_.getActuators();
         for (size_t i = 0; i < cables.size(); ++i) {
             if (lambda[static_cast<Eigen::Index>(i)] == 0) continue;
             const std::string segment = cables[i]->describeCollapsedSegment(x, kCollapsedFraction);
@@ -279,8 +279,8 @@ private:
         std::vector<Eigen::Index> held;
         for (size_t i = 0; i < actuators.size(); ++i) {
             const Eigen::Index k = static_cast<Eigen::Index>(i);
-            if (step_.updCommands()[i].kind == ActuatorCommand::Kind::Displacement && lambda[k] > actuators[i]->minForce.get() &&
-                lambda[k] < actuators[i]->maxForce.get())
+            const fem::ActuatorLimits limits = actuators[i]->getLimits();
+            if (step_.updCommands()[i].kind == ActuatorCommand::Kind::Displacement && lambda[k] > limits.minForce && lambda[k] < limits.maxForce)
                 held.push_back(k);
         }
         Eigen::MatrixXd H(static_cast<Eigen::Index>(held.size()), x.size());

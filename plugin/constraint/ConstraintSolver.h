@@ -114,7 +114,7 @@ public:
     void addToSystem(SystemBuilder& builder) override;
     std::unique_ptr<SampleTask> makeSampleTask(const RunContext& context) const override;
 
-    const std::vector<const CableBase*>& getActuators() const { return actuators_; }
+    const std::vector<const Actuator*>& getActuators() const { return actuators_; }
     const std::vector<const PositionEffector*>& getEffectors() const { return effectors_; }
     // Rows of delta_e: the effectors' rows (3 per point, or their used directions) in order.
     int getEffectorRowCount() const;
@@ -129,7 +129,7 @@ public:
 
 private:
     const SoftBodySolver* solver_ = nullptr;
-    std::vector<const CableBase*> actuators_;
+    std::vector<const Actuator*> actuators_;
     std::vector<const PositionEffector*> effectors_;
     const DiscreteState<ConstraintState>* variable_ = nullptr;
     HeldCompliance heldCompliance_ = HeldCompliance::Auto;

@@ -13,7 +13,7 @@
 //
 // A controller (phase Control, after the solver) reads this and calls
 // ConstraintSolverTask::setCommand() for the next sample (see docs/control.md when it exists).
-#include "constraint/CableBase.h"
+#include "constraint/Actuator.h"
 
 #include <Eigen/Core>
 
@@ -26,7 +26,7 @@ class PositionEffector;
 struct ConstraintSpace {
     long sample = -1;
     double time = 0;
-    std::vector<const CableBase*> actuators;
+    std::vector<const Actuator*> actuators;
     std::vector<const PositionEffector*> effectors;
     Eigen::MatrixXd Waa, Wea;
     Eigen::VectorXd deltaAFree, deltaEFree;

@@ -10,7 +10,7 @@
 namespace soro {
 
 ConstraintStep::ConstraintStep(const ConstraintSolver& component) : component_(component) {
-    for (const CableBase* a : component.getActuators()) {
+    for (const Actuator* a : component.getActuators()) {
         commands_.push_back(a->getInitialCommand());
         limits_.push_back(a->getLimits());
     }
@@ -60,7 +60,7 @@ Eigen::MatrixXd ConstraintStep::calcEffectorRows(const Eigen::VectorXd& x) const
 Eigen::VectorXd ConstraintStep::calcShortening(const Eigen::VectorXd& x) const {
     const auto& actuators = component_.getActuators();
     Eigen::VectorXd d(static_cast<Eigen::Index>(actuators.size()));
-    for (size_t i = 0; i < actuators.size(); ++i) d[i] = actuators[i]->getRestLength() - actuators[i]->calcLength(x);
+    for (size_t i = 0; i < actuators.size(); ++i) d[i] = actuators[i]->calcDisplacement(x);
     return d;
 }
 
@@ -77,7 +77,7 @@ Eigen::VectorXd ConstraintStep::calcEffectorValues(const Eigen::VectorXd& x) con
 Eigen::VectorXd ConstraintStep::calcCableLengths(const Eigen::VectorXd& x) const {
     const auto& actuators = component_.getActuators();
     Eigen::VectorXd lengths(static_cast<Eigen::Index>(actuators.size()));
-    for (size_t i = 0; i < actuators.size(); ++i) lengths[i] = actuators[i]->calcLength(x);
+    for (size_t i = 0; i < actuators.size(); ++i) lengths[i] = actuators[i]->calcMeasure(x);
     return lengths;
 }
 
@@ -95,12 +95,12 @@ void ConstraintStep::calcGeometricStiffness(const Eigen::VectorXd& x, const Eige
                                             Eigen::MatrixXd& G) const {
     const auto& actuators = component_.getActuators();
     Eigen::Index points = 0;
-    for (const CableBase* a : actuators) points += 3 * a->getCablePointCount();
+    for (const Actuator* a : actuators) points += a->getGeometricStiffnessRows();
     J = Eigen::MatrixXd::Zero(points, x.size());
     G = Eigen::MatrixXd::Zero(points, points);
     Eigen::Index at = 0;
     for (size_t i = 0; i < actuators.size(); ++i) {
-        const Eigen::Index k = 3 * actuators[i]->getCablePointCount();
+        const Eigen::Index k = actuators[i]->getGeometricStiffnessRows();
         actuators[i]->calcGeometricStiffness(x, lambda[static_cast<Eigen::Index>(i)], J.middleRows(at, k), G.block(at, at, k, k));
         at += k;
     }

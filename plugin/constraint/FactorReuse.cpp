@@ -141,7 +141,7 @@ int FactorReuse::pointSlot(const ConstraintPoints& points, int index) {
 
 // The distinct points of the cables and effectors and J_P^T, the map from the body DOFs to them.
 void FactorReuse::setUpPointCompliance(Eigen::Index dofs) {
-    for (const CableBase* a : component_.getActuators()) {
+    for (const Actuator* a : component_.getActuators()) {
         std::vector<int> slots;
         for (int i : a->getSelectedPoints()) slots.push_back(pointSlot(a->getPoints(), i));
         held_.cableSlots.push_back(slots);

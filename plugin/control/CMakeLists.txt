@@ -1,4 +1,5 @@
 target_sources(soro PRIVATE
+  ActuatorSchedule.cpp
   CircleTrajectory.cpp
   Controller.cpp
   ControllerMonitor.cpp

@@ -79,7 +79,7 @@ void Controller::addToSystem(SystemBuilder&) {
     startWindowSamples_ = goalRelativeToStart_ ? std::lround(g->startWindow.get() / dt) : 0;
     // The actuators' limits, as the commands are clamped to them.
     limits_.clear();
-    for (const CableBase* a : solver_->getActuators())
+    for (const Actuator* a : solver_->getActuators())
         limits_.push_back(a->getLimits());
 }
 

@@ -50,7 +50,7 @@ namespace soro {
 // Jacobian analysis.
 using fem::calcPseudoInverse;
 
-// The limits of actuator i, from its CableBase attributes (infinite when not given): minForce,
+// The limits of actuator i, from its attributes (infinite when not given): minForce,
 // maxForce (mN), minDisplacement = -maxNegativeDisp, maxDisplacement = maxPositiveDisp (mm),
 // maxDisplacementVariation (mm per sample); fem/Actuation.h, shared with the actuation QP.
 using ActuatorLimits = fem::ActuatorLimits;

@@ -15,7 +15,7 @@
 //
 // Model / state: the components (ActuatorDriver, EffectorSensor) hold attributes only; what a
 // run changes (a noise generator, a connection) lives in the per-run CommandSink / MeasurementSource.
-#include "constraint/CableBase.h"
+#include "constraint/Actuator.h"
 #include "constraint/ConstraintSpace.h"
 #include "core/Component.h"
 #include "core/Sample.h"

@@ -1,5 +1,6 @@
 #include "control/registerComponents.h"
 
+#include "control/ActuatorSchedule.h"
 #include "control/CircleTrajectory.h"
 #include "control/ControllerMonitor.h"
 #include "control/EffectorGoal.h"
@@ -20,6 +21,7 @@ void registerControlComponents(Registry& r) {
     r.add<OpenLoopController>("OpenLoopController", "The same law with y from the observer model instead of the measurement (footnote 4)");
     r.add<PythonController>("PythonController",
                             "A control law written in Python: a soro.ControlLaw subclass from a file, compute(ctx) at every control sample");
+    r.add<ActuatorSchedule>("ActuatorSchedule", "An actuator's command (force or displacement: tension, pressure, shortening, volume growth) piecewise linear in time");
     r.add<EffectorGoal>("EffectorGoal", "A fixed goal position per effector point");
     r.add<CircleTrajectory>("CircleTrajectory", "A goal moving on a circle: center + radius (cos, sin) of 2 pi t / period");
     r.add<WaypointTrajectory>("WaypointTrajectory", "A goal through CSV waypoints t,x,y,z, linearly interpolated");

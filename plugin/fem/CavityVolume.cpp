@@ -36,14 +36,19 @@ Eigen::VectorXd calcCavityVolumeGradient(const std::vector<Triangle>& triangles,
     return g;
 }
 
-void addCavityVolumeHessian(const std::vector<Triangle>& triangles, const Eigen::VectorXd& x, double scale, Eigen::MatrixXd& H) {
+void forEachCavityVolumeHessianBlock(const std::vector<Triangle>& triangles, const Eigen::VectorXd& x,
+                                     const std::function<void(int, int, const Eigen::Matrix3d&)>& add) {
     for (const Triangle& t : triangles)
         for (int k = 0; k < 3; ++k) {
             const int a = t[k], b = t[(k + 1) % 3], c = t[(k + 2) % 3];
             // d(x_b x x_c)/dx_b = -[x_c]_x, d(x_b x x_c)/dx_c = [x_b]_x
-            H.block<3, 3>(3 * a, 3 * b) -= scale / 6.0 * cross(node(x, c));
-            H.block<3, 3>(3 * a, 3 * c) += scale / 6.0 * cross(node(x, b));
+            add(a, b, -cross(node(x, c)) / 6.0);
+            add(a, c, cross(node(x, b)) / 6.0);
         }
+}
+
+void addCavityVolumeHessian(const std::vector<Triangle>& triangles, const Eigen::VectorXd& x, double scale, Eigen::MatrixXd& H) {
+    forEachCavityVolumeHessianBlock(triangles, x, [&](int a, int b, const Eigen::Matrix3d& B) { H.block<3, 3>(3 * a, 3 * b) += scale * B; });
 }
 
 SurfaceCheck checkClosedSurface(const std::vector<Triangle>& triangles) {

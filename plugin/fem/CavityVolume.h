@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,10 @@ double calcCavityVolume(const std::vector<Triangle>& triangles, const Eigen::Vec
 Eigen::VectorXd calcCavityVolumeGradient(const std::vector<Triangle>& triangles, const Eigen::VectorXd& x);
 // Adds scale * d2V/dx2 (mm) to H (3n x 3n, dense).
 void addCavityVolumeHessian(const std::vector<Triangle>& triangles, const Eigen::VectorXd& x, double scale, Eigen::MatrixXd& H);
+// The same Hessian block by block: add(a, b, B) for each 3x3 term B of d2V/dx_a dx_b (mm; several
+// terms per pair (a, b) add up), for sparse or mapped assembly.
+void forEachCavityVolumeHessianBlock(const std::vector<Triangle>& triangles, const Eigen::VectorXd& x,
+                                     const std::function<void(int, int, const Eigen::Matrix3d&)>& add);
 
 // Whether the triangles bound a closed, consistently oriented surface: every directed edge (i, j)
 // appears once and its reverse (j, i) once. `describe` says what is wrong otherwise: the first open

@@ -269,7 +269,7 @@ void bindControlLaws(py::module_& m) {
                                "Per actuator: the solver held it at a limit at sample k (m, bool)")
         .def_property_readonly("actuators", [](const ContextView& c) {
                                    std::vector<std::string> paths;
-                                   for (const CableBase* a : c.get().observer.actuators) paths.push_back(a->getPath());
+                                   for (const Actuator* a : c.get().observer.actuators) paths.push_back(a->getPath());
                                    return paths;
                                }, "The actuators' paths, in the arrays' order")
         .def_property_readonly("min_force", [](ContextView& c) { return c.limit(ContextView::MinForce, &ActuatorLimits::minForce); },

@@ -136,7 +136,7 @@ public:
     // The command of the cable at path for the next runs (until changed): a displacement target
     // (shortening, mm) or a force (tension, mN), as the cable's value/valueType attributes would.
     void setCommand(const std::string& path, std::optional<double> displacement, std::optional<double> force) {
-        const soro::CableBase* cable = &findComponentAs<soro::CableBase>(scene_, path, "CableConstraint or CableActuator");
+        const soro::Actuator* cable = &findComponentAs<soro::Actuator>(scene_, path, "CableConstraint, CableActuator or SurfacePressureConstraint");
         if (displacement.has_value() == force.has_value())
             throw py::value_error("set_command: give displacement (mm) or force (mN) for " + cable->describe() + ", exactly one");
         const double value = displacement ? *displacement : *force;
@@ -187,7 +187,7 @@ public:
         d["sample"] = c.sample;
         d["time"] = c.time;
         py::list actuators;
-        for (const soro::CableBase* a : c.actuators) actuators.append(a->getPath());
+        for (const soro::Actuator* a : c.actuators) actuators.append(a->getPath());
         d["actuators"] = actuators;
         d["W_aa"] = asArray(c.Waa);
         d["W_ea"] = asArray(c.Wea);
@@ -249,10 +249,10 @@ private:
         return findComponentAs<soro::MechanicalObject>(scene_, path, "MechanicalObject");
     }
     // The ConstraintSolver driving `cable`, and the cable's index among its actuators.
-    std::pair<const soro::ConstraintSolver*, int> findSolverOf(const soro::CableBase& cable) const {
+    std::pair<const soro::ConstraintSolver*, int> findSolverOf(const soro::Actuator& cable) const {
         for (const soro::Component* c : scene_.getComponents())
             if (const auto* solver = dynamic_cast<const soro::ConstraintSolver*>(c)) {
-                const std::vector<const soro::CableBase*>& actuators = solver->getActuators();
+                const std::vector<const soro::Actuator*>& actuators = solver->getActuators();
                 for (size_t i = 0; i < actuators.size(); ++i)
                     if (actuators[i] == &cable) return {solver, static_cast<int>(i)};
             }
@@ -261,7 +261,7 @@ private:
 
     soro::Scene& scene_;
     soro::Simulation simulation_;
-    std::map<const soro::CableBase*, soro::ActuatorCommand> commands_;
+    std::map<const soro::Actuator*, soro::ActuatorCommand> commands_;
     std::map<const soro::Controller*, std::optional<Eigen::VectorXd>> goals_;
     std::string output_;  // of the current or last run
 };
@@ -320,7 +320,7 @@ PYBIND11_MODULE(_soro, m) {
                  const auto& solver = findComponentAs<soro::ConstraintSolver>(scene, path, "ConstraintSolver");
                  std::vector<std::string> paths;
                  std::vector<soro::fem::ActuatorLimits> limits;
-                 for (const soro::CableBase* cable : solver.getActuators()) {
+                 for (const soro::Actuator* cable : solver.getActuators()) {
                      paths.push_back(cable->getPath());
                      limits.push_back(cable->getLimits());
                  }

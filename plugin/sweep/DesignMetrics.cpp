@@ -52,16 +52,16 @@ const ConstraintSolver& getSolver(const Scene& scene, const SweepFile& sweep) {
 }
 
 // The workspace draw interval of an actuator: [-maxNegativeDisp (0 if unlimited), maxPositiveDisp].
-std::pair<double, double> getDrawRange(const CableBase& cable) {
-    const double low = std::isfinite(cable.maxNegativeDisp.get()) ? -cable.maxNegativeDisp.get() : 0.0;
-    return {low, cable.maxPositiveDisp.get()};
+std::pair<double, double> getDrawRange(const Actuator& actuator) {
+    const fem::ActuatorLimits limits = actuator.getLimits();
+    return {std::isfinite(limits.minDisplacement) ? limits.minDisplacement : 0.0, limits.maxDisplacement};
 }
 
 // The largest change of any cable per workspace sample: <Workspace step>, at most the actuators'
 // smallest maxDispVariation (the solver would clamp a larger one); infinite when neither is given.
 double getWorkspaceStep(const ConstraintSolver& solver, const SweepFile& sweep) {
     double step = sweep.workspace.step > 0 ? sweep.workspace.step : std::numeric_limits<double>::infinity();
-    for (const CableBase* cable : solver.getActuators()) step = std::min(step, cable->maxDispVariation.get());
+    for (const Actuator* cable : solver.getActuators()) step = std::min(step, cable->getLimits().maxDisplacementVariation);
     return step;
 }
 
@@ -88,8 +88,8 @@ void checkSceneForSweep(const Scene& scene, const SweepFile& sweep) {
     if (solver.getActuators().empty()) throw SceneError(sweep.location, "<Sweep>: " + solver.describe() + " has no actuators");
     if (solver.getEffectorRowCount() == 0) throw SceneError(sweep.location, "<Sweep>: " + solver.describe() + " has no PositionEffector");
     if (sweep.workspace.enabled)
-        for (const CableBase* cable : solver.getActuators())
-            if (!std::isfinite(cable->maxPositiveDisp.get()))
+        for (const Actuator* cable : solver.getActuators())
+            if (!std::isfinite(cable->getLimits().maxDisplacement))
                 throw SceneError(sweep.location, "<Workspace>: " + cable->describe() +
                                                      " has no maxPositiveDisp: the workspace samples draw each cable's shortening in "
                                                      "[-maxNegativeDisp, maxPositiveDisp] and need a finite range");

@@ -159,7 +159,7 @@ def test_set_command_is_the_cables_own_value(tmp_path):
         sim.set_command("Diamond/North/north", displacement=float("nan"))
     with pytest.raises(ValueError, match="exactly one"):
         sim.set_command("Diamond/North/north", displacement=1.0, force=2.0)
-    with pytest.raises(TypeError, match="not a CableConstraint or CableActuator"):
+    with pytest.raises(TypeError, match="not a CableConstraint, CableActuator or SurfacePressureConstraint"):
         sim.set_command("Diamond/fem", force=1.0)
     with pytest.raises(KeyError):
         sim.set_command("Diamond/North/nope", force=1.0)
