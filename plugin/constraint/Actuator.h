@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,14 @@ public:
     virtual int getGeometricStiffnessRows() const = 0;
     virtual void calcGeometricStiffness(const Eigen::VectorXd& x, double lambda, Eigen::Ref<Eigen::MatrixXd> J,
                                         Eigen::Ref<Eigen::MatrixXd> G) const = 0;
+    // Actuators whose stiffness is sparse on the body (a cavity: 3x3 blocks between the nodes
+    // around neighbouring surface points, too many for the factored form) put it into the body's
+    // factored operator in quasi-static solves (ConstraintStep::linearize) instead: true for those.
+    virtual bool hasSparseStiffness() const { return false; }
+    // add(u, v, B) for each 3x3 term B of -lambda d2 delta_a/dx2 at the body nodes (u, v) (both
+    // (u, v) and (v, u); several terms per pair add up). Only where hasSparseStiffness().
+    virtual void forEachStiffnessBlock(const Eigen::VectorXd& /*x*/, double /*lambda*/,
+                                       const std::function<void(int, int, const Eigen::Matrix3d&)>& /*add*/) const {}
     // A geometric degeneracy at x that explains a failure (a collapsed cable segment), described, or "".
     virtual std::string describeCollapsedSegment(const Eigen::VectorXd&, double) const { return ""; }
     // Its limits for the actuation problem (fem/Actuation.h), and the command at the start of a run.

@@ -158,6 +158,7 @@ public:
         ConstraintSpace& space = step_.updSpace();
         space.saturated.assign(m, false);
         space.newtonIterations = 0;
+        space.newtonCorrections.clear();
         space.jacobianProducts = 0;
         space.timing = {};
         space.refactored = false;

@@ -36,6 +36,7 @@ struct ConstraintSpace {
     Eigen::VectorXd effectorWeight;    // the weight of each effector row (its PositionEffector's weight)
     std::vector<bool> saturated;       // an actuator held at a force or displacement limit
     int newtonIterations = 0;          // quasi-static: Newton iterations of the coupled problem at this sample
+    std::vector<double> newtonCorrections;  // quasi-static: ||a dx||_inf of each Newton iteration at this sample (mm), in order
     int jacobianProducts = 0;          // quasi-static: products with the exact Jacobian (GMRES) at this sample
     int solverIterations = 0;          // of the actuation QP (last solve)
     // Wall time of this sample by phase (ms): free motion (forces and the step's solve; for

@@ -13,6 +13,7 @@ ConstraintStep::ConstraintStep(const ConstraintSolver& component) : component_(c
     for (const Actuator* a : component.getActuators()) {
         commands_.push_back(a->getInitialCommand());
         limits_.push_back(a->getLimits());
+        hasSparseStiffness_ = hasSparseStiffness_ || a->hasSparseStiffness();
     }
     space_.actuators = component.getActuators();
     space_.effectors = component.getEffectors();
@@ -92,37 +93,67 @@ Eigen::VectorXd ConstraintStep::getEffectorGoals() const {
 }
 
 void ConstraintStep::calcGeometricStiffness(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda, Eigen::MatrixXd& J,
-                                            Eigen::MatrixXd& G) const {
+                                            Eigen::MatrixXd& G, bool denseOnly) const {
     const auto& actuators = component_.getActuators();
+    auto taken = [&](const Actuator* a) { return !denseOnly || !a->hasSparseStiffness(); };
     Eigen::Index points = 0;
-    for (const Actuator* a : actuators) points += a->getGeometricStiffnessRows();
+    for (const Actuator* a : actuators)
+        if (taken(a)) points += a->getGeometricStiffnessRows();
     J = Eigen::MatrixXd::Zero(points, x.size());
     G = Eigen::MatrixXd::Zero(points, points);
     Eigen::Index at = 0;
     for (size_t i = 0; i < actuators.size(); ++i) {
+        if (!taken(actuators[i])) continue;
         const Eigen::Index k = actuators[i]->getGeometricStiffnessRows();
         actuators[i]->calcGeometricStiffness(x, lambda[static_cast<Eigen::Index>(i)], J.middleRows(at, k), G.block(at, at, k, k));
         at += k;
     }
 }
 
+void ConstraintStep::addSparseStiffnessProduct(const Eigen::VectorXd& u, Eigen::VectorXd& out) const {
+    if (sparseX_.size() == 0) return;
+    const auto& actuators = component_.getActuators();
+    for (size_t i = 0; i < actuators.size(); ++i)
+        if (actuators[i]->hasSparseStiffness())
+            actuators[i]->forEachStiffnessBlock(sparseX_, sparseLambda_[static_cast<Eigen::Index>(i)], [&](int a, int b, const Eigen::Matrix3d& B) {
+                out.segment<3>(3 * a) += B * u.segment<3>(3 * b);
+            });
+}
+
 // ---- Linearization and actuation ----
 
 fem::Compliance ConstraintStep::linearize(SoftBodyStepper& stepper, const Eigen::VectorXd& x, const Eigen::VectorXd* residual,
                                           Eigen::VectorXd* z, const Eigen::VectorXd* tensions, bool refactor) {
-    // The rows at x (and the cables' geometric stiffness).
+    // The operator's factor: with the sparse actuators' stiffness (a cavity's) in it when the
+    // tensions are given and the body is quasi-static, so that only the others go by Woodbury.
+    fem::CholmodSolver* factor;
+    QuasiStaticStepper* quasiStatic = stepper.asQuasiStatic();
+    bool sparseInFactor = false;
+    {
+        PhaseTimer timer(space_.timing.factorization);
+        if (refactor && tensions && hasSparseStiffness_ && quasiStatic) {
+            const auto& actuators = component_.getActuators();
+            auto addStiffness = [&](fem::SparseAssembler& K) {
+                for (size_t i = 0; i < actuators.size(); ++i)
+                    if (actuators[i]->hasSparseStiffness())
+                        actuators[i]->forEachStiffnessBlock(x, (*tensions)[static_cast<Eigen::Index>(i)],
+                                                            [&](int a, int b, const Eigen::Matrix3d& B) { K.addNodeBlock(a, b, B); });
+            };
+            factor = &quasiStatic->updOperatorFactor(x, addStiffness, sparseInFactor);
+            sparseX_ = sparseInFactor ? x : Eigen::VectorXd();
+            sparseLambda_ = sparseInFactor ? *tensions : Eigen::VectorXd();
+        } else {
+            factor = refactor ? &stepper.updOperatorFactor(x) : &stepper.updLastFactor();
+            if (refactor) sparseX_.resize(0);
+        }
+    }
+    // The rows at x (and the actuators' stiffness not in the factor).
     Eigen::MatrixXd Ha, He, J, G;
     {
         PhaseTimer timer(space_.timing.rows);
         Ha = calcActuatorRows(x);
         He = calcEffectorRows(x);
-        if (tensions) calcGeometricStiffness(x, *tensions, J, G);
-    }
-    // The operator's factor.
-    fem::CholmodSolver* factor;
-    {
-        PhaseTimer timer(space_.timing.factorization);
-        factor = refactor ? &stepper.updOperatorFactor(x) : &stepper.updLastFactor();
+        if (tensions) calcGeometricStiffness(x, *tensions, J, G, sparseInFactor);
     }
     // Y, W and delta_free in one multi-column solve.
     PhaseTimer timer(space_.timing.compliance);

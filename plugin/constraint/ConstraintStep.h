@@ -61,8 +61,14 @@ public:
     Eigen::VectorXd calcEffectorValues(const Eigen::VectorXd& x) const;
     Eigen::VectorXd calcCableLengths(const Eigen::VectorXd& x) const;
     Eigen::VectorXd getEffectorGoals() const;
-    // All cables' geometric stiffness at tensions lambda, J (stacked) and G (block diagonal).
-    void calcGeometricStiffness(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda, Eigen::MatrixXd& J, Eigen::MatrixXd& G) const;
+    // The actuators' stiffness -lambda d2 delta_a/dx2 at lambda in factored form, J (stacked) and G
+    // (block diagonal): all of them, or (denseOnly) those without a sparse stiffness.
+    void calcGeometricStiffness(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda, Eigen::MatrixXd& J, Eigen::MatrixXd& G,
+                                bool denseOnly = false) const;
+    // out += the sparse actuators' stiffness (Actuator::hasSparseStiffness) times u, at the x and
+    // tensions of the last linearize that factored it into the operator (nothing otherwise): the
+    // part of the exact Jacobian that is in the factor rather than in the Compliance's J, G.
+    void addSparseStiffnessProduct(const Eigen::VectorXd& u, Eigen::VectorXd& out) const;
 
     // Rows, operator factor and compliance at x (Eq. 4-5) into the space: W_aa, W_ea and
     // delta_free = delta(x) + H z, z = A^-1 r the Newton correction of a residual r (none: z = 0);
@@ -88,6 +94,8 @@ private:
     int effectorRows_ = 0;
     long sampleIndex_ = 0;
     Eigen::VectorXd externalLoad_;  // setExternalLoad (3n, mN); empty: none
+    bool hasSparseStiffness_ = false;       // an actuator with a sparse stiffness (a cavity)
+    Eigen::VectorXd sparseX_, sparseLambda_;  // where the last factor took it in (empty: not in it)
 };
 
 }  // namespace soro

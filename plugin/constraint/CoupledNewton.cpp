@@ -84,6 +84,7 @@ public:
         stepper_.calcResidualDerivative(x_, ux, top);
         top = -top;
         if (compliance_.J.rows() > 0) top += compliance_.J.transpose() * (compliance_.GJ * ux);
+        step_.addSparseStiffnessProduct(ux, top);  // the cavities' stiffness, in the factor rather than in J, G
         if (m_ > 0) top -= Ha_.transpose() * ul;
         stepper_.zeroFixed(top);
         out.resize(n_ + m_);
@@ -304,6 +305,7 @@ void CoupledNewton::solveCoupled(Eigen::VectorXd& x, Eigen::VectorXd& lambda, co
         x += a * dx;
         lambda += a * dLambda;
         history.push_back(a * correction);
+        space.newtonCorrections.push_back(a * correction);
         if (!std::isfinite(history.back())) break;
         // Diverging (corrections 100x the first): stop early and report it.
         if (history.size() > 1 && history.back() > 100 * history.front()) break;

@@ -68,17 +68,7 @@ void SurfacePressureConstraint::init(Scene& scene) {
 
     // The body DOFs the points move (the stiffness's support).
     std::vector<int> nodes;
-    const BarycentricMapping* mapping = points_.getMapping();
-    for (int i : selected_) {
-        if (!mapping) {
-            nodes.push_back(i);
-            continue;
-        }
-        const fem::Tet& tet = mapping->getEmbedding().getTetrahedron(i);
-        const Eigen::Vector4d& w = mapping->getEmbedding().getWeights(i);
-        for (int a = 0; a < 4; ++a)
-            if (w[a] != 0) nodes.push_back(tet[a]);
-    }
+    for (int k = 0; k < static_cast<int>(selected_.size()); ++k) forEachNodeOf(k, [&](int node, double) { nodes.push_back(node); });
     std::sort(nodes.begin(), nodes.end());
     nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
     stiffnessDofs_.clear();
@@ -100,30 +90,45 @@ Eigen::VectorXd SurfacePressureConstraint::calcPointRow(const Eigen::VectorXd& x
     return fem::calcCavityVolumeGradient(surface_, calcSurfacePositions(x));
 }
 
+template <class Use>
+void SurfacePressureConstraint::forEachNodeOf(int k, Use&& use) const {
+    const int i = selected_[static_cast<size_t>(k)];
+    const BarycentricMapping* mapping = points_.getMapping();
+    if (!mapping) return use(i, 1.0);
+    const fem::Tet& tet = mapping->getEmbedding().getTetrahedron(i);
+    const Eigen::Vector4d& w = mapping->getEmbedding().getWeights(i);
+    for (int a = 0; a < 4; ++a)
+        if (w[a] != 0) use(tet[a], w[a]);
+}
+
+void SurfacePressureConstraint::forEachStiffnessBlock(const Eigen::VectorXd& x, double pressure,
+                                                      const std::function<void(int, int, const Eigen::Matrix3d&)>& add) const {
+    // -p d2V/dx2: each point block B_ab mapped as w_u w_v B_ab onto the nodes (u, v) that move a and b.
+    fem::forEachCavityVolumeHessianBlock(surface_, calcSurfacePositions(x), [&](int a, int b, const Eigen::Matrix3d& B) {
+        forEachNodeOf(a, [&](int u, double wu) { forEachNodeOf(b, [&](int v, double wv) { add(u, v, -pressure * wu * wv * B); }); });
+    });
+}
+
+void SurfacePressureConstraint::addStiffnessCouplings(const Component& body, std::vector<fem::NodePair>& pairs) const {
+    if (&points_.getBody() != &body) return;
+    std::vector<fem::NodePair> mine;
+    forEachStiffnessBlock(points_.getBody().getRestPositions(), 1.0, [&](int u, int v, const Eigen::Matrix3d&) {
+        if (u < v) mine.push_back({u, v});
+    });
+    std::sort(mine.begin(), mine.end());
+    mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
+    pairs.insert(pairs.end(), mine.begin(), mine.end());
+}
+
 void SurfacePressureConstraint::calcGeometricStiffness(const Eigen::VectorXd& x, double pressure, Eigen::Ref<Eigen::MatrixXd> J,
                                                        Eigen::Ref<Eigen::MatrixXd> G) const {
-    // J selects the support's DOFs.
+    // J selects the support's DOFs; G holds the blocks there.
     J.setZero();
     for (size_t r = 0; r < stiffnessDofs_.size(); ++r) J(static_cast<Eigen::Index>(r), stiffnessDofs_[r]) = 1;
-    // The slot of each support node, and each point's (slot, weight) terms.
-    std::map<int, int> slot;
+    std::map<int, int> slot;  // support node -> its block in G
     for (size_t r = 0; r < stiffnessDofs_.size(); r += 3) slot[stiffnessDofs_[r] / 3] = static_cast<int>(r / 3);
-    const BarycentricMapping* mapping = points_.getMapping();
-    auto terms = [&](int k, auto&& use) {
-        const int i = selected_[static_cast<size_t>(k)];
-        if (!mapping) return use(slot.at(i), 1.0);
-        const fem::Tet& tet = mapping->getEmbedding().getTetrahedron(i);
-        const Eigen::Vector4d& w = mapping->getEmbedding().getWeights(i);
-        for (int a = 0; a < 4; ++a)
-            if (w[a] != 0) use(slot.at(tet[a]), w[a]);
-    };
-    // G = -p d2V/dx2 on the support: each point block B_ab mapped as w_u w_v B_ab on the nodes.
     G.setZero();
-    fem::forEachCavityVolumeHessianBlock(surface_, calcSurfacePositions(x), [&](int a, int b, const Eigen::Matrix3d& B) {
-        terms(a, [&](int u, double wu) {
-            terms(b, [&](int v, double wv) { G.block<3, 3>(3 * u, 3 * v) -= pressure * wu * wv * B; });
-        });
-    });
+    forEachStiffnessBlock(x, pressure, [&](int u, int v, const Eigen::Matrix3d& B) { G.block<3, 3>(3 * slot.at(u), 3 * slot.at(v)) += B; });
 }
 
 }  // namespace soro

@@ -23,12 +23,13 @@
 // |delta_a(k) - delta_a(k-1)| <= maxVolumeGrowthVariation per sample.
 #include "constraint/Actuator.h"
 #include "fem/CavityVolume.h"
+#include "softbody/SoftBodyParts.h"
 
 #include <limits>
 
 namespace soro {
 
-class SurfacePressureConstraint : public Actuator {
+class SurfacePressureConstraint : public Actuator, public SoftStiffnessCouplings {
 public:
     static constexpr double kNoLimit = std::numeric_limits<double>::infinity();
 
@@ -62,6 +63,11 @@ public:
     int getGeometricStiffnessRows() const override { return static_cast<int>(stiffnessDofs_.size()); }
     void calcGeometricStiffness(const Eigen::VectorXd& x, double pressure, Eigen::Ref<Eigen::MatrixXd> J,
                                 Eigen::Ref<Eigen::MatrixXd> G) const override;
+    bool hasSparseStiffness() const override { return true; }
+    void forEachStiffnessBlock(const Eigen::VectorXd& x, double pressure,
+                               const std::function<void(int, int, const Eigen::Matrix3d&)>& add) const override;
+    // The node pairs of those blocks (SoftStiffnessCouplings), when `body` is the body it acts on.
+    void addStiffnessCouplings(const Component& body, std::vector<fem::NodePair>& pairs) const override;
     fem::ActuatorLimits getLimits() const override {
         return {minPressure.get(), maxPressure.get(), minVolumeGrowth.get(), maxVolumeGrowth.get(), maxVolumeGrowthVariation.get()};
     }
@@ -75,6 +81,10 @@ private:
 
     std::vector<fem::Triangle> surface_;  // triangles on the selected points (0..k-1), oriented out of the air
     double restVolume_ = 0;
+    // Calls use(node, weight) for the body nodes that move selected point k (its barycentric terms).
+    template <class Use>
+    void forEachNodeOf(int k, Use&& use) const;
+
     std::vector<int> stiffnessDofs_;      // body DOFs moved by the cavity's points, ascending
 };
 

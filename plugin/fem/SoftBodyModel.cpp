@@ -68,7 +68,7 @@ void SoftBodyModel::assembleStiffnessAndForce(const Eigen::VectorXd& x, SparseAs
     }
 }
 
-SparseAssembler SoftBodyModel::makeAssembler() const { return SparseAssembler(nodeCount, tetrahedra, fixedDofs); }
+SparseAssembler SoftBodyModel::makeAssembler() const { return SparseAssembler(nodeCount, tetrahedra, fixedDofs, couplings); }
 
 void SoftBodyModel::zeroFixed(Eigen::VectorXd& v) const {
     for (int dof : fixedDofs) v[dof] = 0;

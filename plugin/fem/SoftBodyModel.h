@@ -24,6 +24,7 @@ struct SoftBodyModel {
     std::vector<int> fixedDofs;                     // 3*node + axis
     Eigen::VectorXd restPositions;                  // 3n, mm (for rest springs)
     Eigen::VectorXd restSpringStiffness;            // 3n, mN/mm per DOF (empty: none)
+    std::vector<NodePair> couplings;                // node pairs coupled outside the tetrahedra (a cavity's pressure stiffness), in the pattern
 
     int size() const { return 3 * nodeCount; }
     bool hasMass() const { return lumpedMass.size() > 0; }

@@ -203,6 +203,19 @@ void SparseAssembler::addCouplingMatrix(int coupling, const Mat6& Kc) {
     scatter<2>(&pattern_->couplingSlots[static_cast<std::size_t>(coupling) * kCouplingSlots], Kc, values_.data());
 }
 
+void SparseAssembler::addNodeBlock(int u, int v, const Mat3& B, double s) {
+    if (u > v) return;
+    for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < (u == v ? j + 1 : 3); ++i) {
+            const int r = 3 * u + i, c = 3 * v + j;
+            if (pattern_->fixedMask[r] || pattern_->fixedMask[c]) continue;
+            const int slot = pattern_->findSlot(r, c);
+            if (slot < 0)
+                throw std::invalid_argument("SparseAssembler: entry (" + std::to_string(r) + ", " + std::to_string(c) + ") is not in the pattern");
+            values_[slot] += s * B(i, j);
+        }
+}
+
 void SparseAssembler::addDiagonal(const Eigen::Ref<const Eigen::VectorXd>& d, double s) {
     if (d.size() != size())
         throw std::invalid_argument("SparseAssembler::addDiagonal: size " + std::to_string(d.size()) + ", expected " +

@@ -63,6 +63,13 @@ public:
     void addElementMatrix(int element, const Mat12& Ke);
     // Adds the 6x6 block of coupling `coupling` (node-major over its two nodes, upper triangle read).
     void addCouplingMatrix(int coupling, const Mat6& Kc);
+    // Adds s * B at the block (u, v) of nodes u and v, for a symmetric matrix given block by block
+    // (each block and its transpose (v, u) both passed): blocks below the diagonal (u > v) are
+    // skipped, as the upper part holds their transposes; on the diagonal (u == v) the upper
+    // triangle of B is read. Entries on fixed DOFs are skipped. The block must be in the pattern
+    // (the tetrahedra's or a coupling's): throws std::invalid_argument otherwise. Searched, for
+    // sparse terms of few entries (a cavity's pressure stiffness).
+    void addNodeBlock(int u, int v, const Mat3& B, double s = 1.0);
     // A(i,i) += s * d(i) on every free DOF; d has size 3n (e.g. lumped mass, per DOF).
     void addDiagonal(const Eigen::Ref<const Eigen::VectorXd>& d, double s = 1.0);
     // A(i,i) += s on every free DOF.

@@ -106,6 +106,20 @@ void StaticNewton::factor(const Eigen::VectorXd& x, int iteration, const NewtonR
 
 void StaticNewton::factorAt(const Eigen::VectorXd& x) { factor(x, 0, NewtonReport{}); }
 
+bool StaticNewton::factorAt(const Eigen::VectorXd& x, const std::function<void(SparseAssembler&)>& addExtra) {
+    try {
+        model_.assembleNewtonStiffness(x, K_);
+        addExtra(K_);
+        solver_.factorize(K_);
+        return true;
+    } catch (const NotPositiveDefiniteError&) {
+    } catch (const InvertedElementError& e) {
+        throw NewtonError(std::string("Newton iteration 0: ") + e.what(), NewtonReport{});
+    }
+    factor(x, 0, NewtonReport{});
+    return false;
+}
+
 NewtonReport StaticNewton::solve(Eigen::VectorXd& x, const Eigen::VectorXd& externalForce) {
     NewtonReport report;
     Eigen::VectorXd fext = externalForce, fstart;

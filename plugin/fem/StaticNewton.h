@@ -37,6 +37,7 @@
 #include "fem/CholmodSolver.h"
 #include "fem/SoftBodyModel.h"
 
+#include <functional>
 #include <stdexcept>
 
 namespace soro::fem {
@@ -77,6 +78,10 @@ public:
     // Factor K(x) (for compliance solves at a given configuration). Throws NewtonError if K is not
     // positive definite.
     void factorAt(const Eigen::VectorXd& x);
+    // The same with further terms added to K before the factorization (addExtra(K): the constraint
+    // solver's pressure stiffness, in the pattern's couplings). Returns false when K with them was
+    // not positive definite and the factor is of K alone (or of its fallbacks, as factorAt).
+    bool factorAt(const Eigen::VectorXd& x, const std::function<void(SparseAssembler&)>& addExtra);
     // The factor of the last K assembled (by solve or factorAt).
     CholmodSolver& updFactor() { return solver_; }
     SparseAssembler& updMatrix() { return K_; }

@@ -52,6 +52,16 @@ void SoftBodySolver::init(Scene& scene) {
         if (auto* linear = dynamic_cast<const SparseLDLSolver*>(&part)) blasThreads_ = linear->blasThreads.get();
     }
     if (solvers > 1) fail("the node has several soft-body solvers; keep one");
+    // Couplings of the operator outside the tetrahedra (SoftStiffnessCouplings), from the node and below.
+    std::vector<const Node*> nodes{getNode()};
+    for (size_t k = 0; k < nodes.size(); ++k) {
+        for (const auto& c : nodes[k]->getComponents())
+            if (auto* coupling = dynamic_cast<const SoftStiffnessCouplings*>(c.get())) {
+                scene.requireInitialized(*c);
+                coupling->addStiffnessCouplings(*body_, model_.couplings);
+            }
+        for (const auto& child : nodes[k]->getChildren()) nodes.push_back(child.get());
+    }
     if (model_.forceFields.empty() && !hasSprings)
         fail("the node has no force field (add a TetrahedronFEMForceField or TetrahedronHyperelasticFEMForceField)");
     std::sort(model_.fixedDofs.begin(), model_.fixedDofs.end());

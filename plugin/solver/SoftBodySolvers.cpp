@@ -34,6 +34,15 @@ public:
         }
         return newton_.updFactor();
     }
+    fem::CholmodSolver& updOperatorFactor(const Eigen::VectorXd& x, const std::function<void(fem::SparseAssembler&)>& addExtra,
+                                          bool& included) override {
+        try {
+            included = newton_.factorAt(x, addExtra);
+        } catch (const fem::NewtonError& e) {
+            throw std::runtime_error(solver_.describe() + ": " + e.what());
+        }
+        return newton_.updFactor();
+    }
     fem::CholmodSolver& updLastFactor() override { return newton_.updFactor(); }
     void correct(Eigen::VectorXd& x, Eigen::VectorXd&, const Eigen::VectorXd& dx) const override { x += dx; }
     void calcResidual(const Eigen::VectorXd& x, const Eigen::VectorXd& load, Eigen::VectorXd& r) const override {

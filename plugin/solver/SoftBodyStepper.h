@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -52,6 +53,11 @@ public:
     virtual void calcResidualDerivative(const Eigen::VectorXd& x, const Eigen::VectorXd& v, Eigen::VectorXd& dr) const = 0;
     // Zeroes the fixed DOFs of v (3n).
     virtual void zeroFixed(Eigen::VectorXd& v) const = 0;
+    // updOperatorFactor with further terms added to the operator before its factorization
+    // (fem::StaticNewton::factorAt): false when the operator with them was not positive definite
+    // and the factor is without them.
+    virtual fem::CholmodSolver& updOperatorFactor(const Eigen::VectorXd& x, const std::function<void(fem::SparseAssembler&)>& addExtra,
+                                                  bool& included) = 0;
     // Whether f_int is the gradient of an energy (fem::SoftBodyModel::hasPotential), so that a
     // line search may use the energy; otherwise the residual norm.
     virtual bool hasPotential() const = 0;

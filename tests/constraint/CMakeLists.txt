@@ -1,3 +1,3 @@
-soro_add_test(constraint_tests test_constraint.cpp test_analysis.cpp test_constraint_errors.cpp test_factor_reuse.cpp test_buckling.cpp test_cable_collapse.cpp)
+soro_add_test(constraint_tests test_constraint.cpp test_analysis.cpp test_constraint_errors.cpp test_factor_reuse.cpp test_buckling.cpp test_cable_collapse.cpp test_surface_pressure.cpp)
 target_link_libraries(constraint_tests PRIVATE nlohmann_json::nlohmann_json)
 soro_add_test(diamond_tests test_diamond.cpp)
