@@ -7,6 +7,13 @@
 //   NewtonStep/<model>/<mesh>       one static Newton step: f + K assembly, CHOLMOD
 //                                   refactorization, solve; ratio step / (factor + solve)
 // The deformed state: a smooth displacement field (strains up to ~2%), rotated by 30 degrees.
+//   SubsetStiffness/<model>/<order>/diamond
+//                                   K(x) of a field on about half of the Diamond's tetrahedra (those
+//                                   whose centroid has x below the mean), assembled into the pattern
+//                                   of all of them (a stiffer layer in a child node): "ordered" keeps
+//                                   the mesh's order and node order; "permuted" lists each element's
+//                                   nodes rotated (1 2 0 3), which no element of the pattern matches
+//                                   as written, so every element takes the searched path
 // Counters: ns_per_tet, ms (per call) and, for NewtonStep, the breakdown. See docs/fem.md.
 //   Bind/1000                       BarycentricEmbedding of 1000 points (inside and up to 2 mm out)
 //                                   in a 4200-tetrahedron box (the Diamond mesh has 4147)
@@ -164,6 +171,40 @@ void benchStiffness(benchmark::State& state, Case& c, const std::string& name) {
     state.counters["searched_elements"] = c.A.getSearchedElementCount();
 }
 
+// A field on the elements whose centroid has x below the mean (about half), in the mesh's order;
+// `permuted`: each element's nodes rotated to (1 2 0 3) (same orientation).
+std::shared_ptr<TetForceField> makeSubsetModel(const std::string& name, const Case& c, bool permuted) {
+    const auto& tets = c.bm.mesh.tetrahedra;
+    const auto& p = c.bm.mesh.points;
+    std::vector<double> cx(tets.size());
+    double mean = 0;
+    for (size_t e = 0; e < tets.size(); ++e) mean += cx[e] = 0.25 * (p[tets[e][0]] + p[tets[e][1]] + p[tets[e][2]] + p[tets[e][3]]).x();
+    mean /= static_cast<double>(tets.size());
+    std::vector<Tet> subset;
+    for (size_t e = 0; e < tets.size(); ++e)
+        if (cx[e] < mean) subset.push_back(permuted ? Tet{tets[e][1], tets[e][2], tets[e][0], tets[e][3]} : tets[e]);
+    return makeModel(name, TetElements(p, subset));
+}
+
+void benchSubsetStiffness(benchmark::State& state, Case& c, const std::string& name, bool permuted) {
+    const std::shared_ptr<TetForceField> ff = makeSubsetModel(name, c, permuted);
+    double ms = 0;
+    for (auto _ : state) {
+        const auto t = Clock::now();
+        c.A.setZero();
+        ff->addStiffness(c.x, c.A);
+        benchmark::ClobberMemory();
+        ms += msSince(t);
+    }
+    const double it = state.iterations() ? static_cast<double>(state.iterations()) : 1.0;
+    const int tets = ff->getElements().getNumElements();
+    state.counters["ms"] = ms / it;
+    state.counters["ns_per_tet"] = ms * 1e6 / it / tets;
+    state.counters["tets"] = tets;
+    state.counters["looked_up_elements"] = c.A.getLookedUpElementCount();
+    state.counters["searched_elements"] = c.A.getSearchedElementCount();
+}
+
 // One static Newton step at the deformed state: r = f_ext + f(x), K(x) dx = r.
 void benchNewtonStep(benchmark::State& state, Case& c, const std::string& name) {
     TetForceField& ff = c.model(name);
@@ -241,7 +282,16 @@ void registerForceFieldBenchmarks() {
     benchmark::RegisterBenchmark("Bind/1000", benchBind)->Unit(benchmark::kMillisecond)->UseRealTime();
     try {
         BenchMesh diamond = readDiamondBenchMesh();
-        registerCase("diamond", std::make_shared<LazyCase>([diamond] { return diamond; }));
+        auto lazy = std::make_shared<LazyCase>([diamond] { return diamond; });
+        registerCase("diamond", lazy);
+        for (const char* model : {"Linear", "CorotationalLargeSofa"})
+            for (bool permuted : {false, true})
+                benchmark::RegisterBenchmark((std::string("SubsetStiffness/") + model + (permuted ? "/permuted" : "/ordered") + "/diamond").c_str(),
+                                             [lazy, permuted, model = std::string(model)](benchmark::State& s) {
+                                                 benchSubsetStiffness(s, lazy->get(), model, permuted);
+                                             })
+                    ->Unit(benchmark::kMillisecond)
+                    ->UseRealTime();
     } catch (const std::exception& e) {
         std::fprintf(stderr, "fem_bench: Diamond mesh skipped for the force-field benchmarks: %s\n", e.what());
     }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace soro::fem {
 
@@ -17,6 +18,7 @@ struct SparseAssembler::Pattern {
     std::vector<int> fixedDofs;  // sorted, unique
     std::vector<Tet> tets;
     std::vector<int> tetSlots;  // kTetSlots per tetrahedron
+    std::vector<std::pair<Tet, int>> tetOrder;  // (nodes as written, index), sorted: finds an element by its nodes
     std::vector<NodePair> couplings;
     std::vector<int> couplingSlots;  // kCouplingSlots per coupling
 
@@ -25,6 +27,11 @@ struct SparseAssembler::Pattern {
         const auto first = rowIdx.begin() + colPtr[col], last = rowIdx.begin() + colPtr[col + 1];
         const auto it = std::lower_bound(first, last, row);
         return (it != last && *it == row) ? static_cast<int>(it - rowIdx.begin()) : -1;
+    }
+    // Index of the element with exactly these nodes in this order (the first if repeated), or -1.
+    int findElement(const Tet& nodes) const {
+        const auto it = std::lower_bound(tetOrder.begin(), tetOrder.end(), std::make_pair(nodes, -1));
+        return (it != tetOrder.end() && it->first == nodes) ? it->second : -1;
     }
 };
 
@@ -138,7 +145,10 @@ std::shared_ptr<Pattern> buildPattern(int nodeCount, const std::vector<Tet>& tet
             P->colPtr[c + 1] = static_cast<int>(P->rowIdx.size());
         }
 
-    // Precomputed slots of every element and coupling block.
+    // Precomputed slots of every element and coupling block, and the elements sorted by nodes.
+    P->tetOrder.resize(tets.size());
+    for (std::size_t e = 0; e < tets.size(); ++e) P->tetOrder[e] = {tets[e], static_cast<int>(e)};
+    std::sort(P->tetOrder.begin(), P->tetOrder.end());
     P->tetSlots.resize(tets.size() * kTetSlots);
     for (std::size_t e = 0; e < tets.size(); ++e) computeSlots<4>(*P, tets[e], &P->tetSlots[e * kTetSlots]);
     P->couplingSlots.resize(couplings.size() * kCouplingSlots);
@@ -169,24 +179,26 @@ void SparseAssembler::setZero() {
     std::fill(values_.begin(), values_.end(), 0.0);
     imposeFixedDiagonal();
     cursor_ = 0;
+    lookedUpElements_ = 0;
     searchedElements_ = 0;
 }
 
 void SparseAssembler::addElementMatrix(const Tet& nodes, const Mat12& Ke) {
     const auto& tets = pattern_->tets;
     const int count = static_cast<int>(tets.size());
-    // Follow the construction order; restart at 0 for a second pass over the same elements.
+    // Follow the construction order; elsewhere, find the element by its nodes and follow on from it.
     if (cursor_ >= count || tets[cursor_] != nodes) {
-        if (count > 0 && tets[0] == nodes) {
-            cursor_ = 0;
-        } else {
-            // Out of order: find the slots by binary search (same mapping as the precomputed ones).
+        const int element = pattern_->findElement(nodes);
+        if (element < 0) {
+            // Not an element as written: find the slots by binary search (same mapping as the precomputed ones).
             int slots[kTetSlots];
             computeSlots<4>(*pattern_, nodes, slots);
             scatter<4>(slots, Ke, values_.data());
             ++searchedElements_;
             return;
         }
+        cursor_ = element;
+        ++lookedUpElements_;
     }
     scatter<4>(&pattern_->tetSlots[static_cast<std::size_t>(cursor_++) * kTetSlots], Ke, values_.data());
 }

@@ -6,7 +6,8 @@
 // column form with sorted row indices (CHOLMOD stype = +1). For every element the slots of the
 // upper part of its block are precomputed, so re-assembly is
 //     setZero();  for each element e: values[slot[e][k]] += Ke(p_k, q_k)
-// with no search and no allocation.
+// with no search and no allocation (elements met in another order are found by their nodes:
+// one binary search over the elements, then the same slots).
 //
 // Fixed DOFs (Dirichlet, "projected out"): the row and column of a fixed DOF are kept in the
 // 3n x 3n matrix but hold only the diagonal, and that diagonal is always 1:
@@ -53,11 +54,14 @@ public:
 
     // Values: zero, then 1 on the fixed diagonals. Also restarts the element cursor (below).
     void setZero();
-    // ElementMatrixSink: adds Ke into the slots of the element with these nodes. Elements are
-    // expected in the order given at construction (a cursor follows them, and restarts at element 0
-    // when a second force field runs over the same tetrahedra); an element met out of order is
-    // still added correctly, with a binary search per entry. Throws std::invalid_argument if an
-    // entry is not in the pattern.
+    // ElementMatrixSink: adds Ke into the slots of the element with these nodes. A cursor follows
+    // the construction order, so elements met in that order cost no search. An element that is not
+    // the cursor's is looked up among the construction's elements by its nodes as written (one
+    // binary search over the elements; the cursor then follows on from it): a second force field
+    // over the same tetrahedra, or a field on a subset of them (a stiffer layer), in any element
+    // order, uses the precomputed slots. Nodes that match no element as written (another node
+    // order, or not an element) are still added correctly, with a binary search per entry (the
+    // "searched path"). Throws std::invalid_argument if an entry is not in the pattern.
     void addElementMatrix(const Tet& nodes, const Mat12& Ke) override;
     // Adds Ke into the precomputed slots of element `element` (index into the constructor's list).
     void addElementMatrix(int element, const Mat12& Ke);
@@ -79,8 +83,10 @@ public:
     // Opaque identity of the pattern: equal handles <=> same pattern (shared by copies).
     std::shared_ptr<const void> getPatternHandle() const;
     bool sharesPatternWith(const SparseAssembler& other) const;
-    // Number of addElementMatrix(nodes, Ke) calls since setZero() that missed the cursor and used
-    // the searched path (a diagnostic for the benchmark and tests).
+    // Number of addElementMatrix(nodes, Ke) calls since setZero() that missed the cursor and were
+    // found among the elements (precomputed slots), and that took the searched path (diagnostics
+    // for the benchmark and tests).
+    int getLookedUpElementCount() const { return lookedUpElements_; }
     int getSearchedElementCount() const { return searchedElements_; }
 
     struct Pattern;  // defined in SparseAssembler.cpp
@@ -91,6 +97,7 @@ private:
     std::shared_ptr<const Pattern> pattern_;
     std::vector<double> values_;
     int cursor_ = 0;
+    int lookedUpElements_ = 0;
     int searchedElements_ = 0;
 };
 

@@ -56,18 +56,57 @@ TEST(SparseAssembler, OutOfOrderAndRepeatedPasses) {
     const auto& tets = box.mesh.tetrahedra;
     const auto blocks = randomSpdBlocks(tets.size(), 4);
     SparseAssembler A(box.nodes(), tets);
-    // Reverse order: every element but the first misses the cursor and is searched.
+    // Reverse order: every element misses the cursor and is found by its nodes, none is searched.
     A.setZero();
     for (std::size_t e = tets.size(); e-- > 0;) A.addElementMatrix(tets[e], blocks[e]);
-    EXPECT_GT(A.getSearchedElementCount(), 0);
+    EXPECT_EQ(A.getLookedUpElementCount(), static_cast<int>(tets.size()));
+    EXPECT_EQ(A.getSearchedElementCount(), 0);
     const Eigen::MatrixXd D = denseAssembly(box.nodes(), tets, blocks);
     EXPECT_LT(maxAbsDiff(fullMatrix(A).toDense(), D), 1e-12);
-    // Two force fields over the same elements: the cursor restarts, nothing is searched.
+    // Two force fields over the same elements: the cursor restarts once, nothing is searched.
     A.setZero();
     for (int pass = 0; pass < 2; ++pass)
         for (std::size_t e = 0; e < tets.size(); ++e) A.addElementMatrix(tets[e], blocks[e]);
+    EXPECT_EQ(A.getLookedUpElementCount(), 1);
     EXPECT_EQ(A.getSearchedElementCount(), 0);
     EXPECT_LT(maxAbsDiff(fullMatrix(A).toDense(), 2.0 * D), 1e-12);
+}
+
+TEST(SparseAssembler, SubsetOfTheElementsAndOtherNodeOrders) {
+    // A second field on every third element (a stiffer layer): found by their nodes, one look-up
+    // per run of consecutive elements; the same elements with their nodes rotated (1 2 0 3, the
+    // block permuted alike) match no element as written and take the searched path. Both against
+    // the dense assembly of the full pass plus the subset.
+    BoxCase box;
+    const auto& tets = box.mesh.tetrahedra;
+    const auto blocks = randomSpdBlocks(tets.size(), 6);
+    std::vector<Tet> subset, rotated;
+    std::vector<Mat12> subsetBlocks, rotatedBlocks;
+    const int order[4] = {1, 2, 0, 3};
+    for (std::size_t e = 0; e < tets.size(); e += 3) {
+        subset.push_back(tets[e]);
+        subsetBlocks.push_back(blocks[e]);
+        Tet t;
+        Mat12 B;
+        for (int a = 0; a < 4; ++a) {
+            t[a] = tets[e][order[a]];
+            for (int b = 0; b < 4; ++b) B.block<3, 3>(3 * a, 3 * b) = blocks[e].block<3, 3>(3 * order[a], 3 * order[b]);
+        }
+        rotated.push_back(t);
+        rotatedBlocks.push_back(B);
+    }
+    const Eigen::MatrixXd expected =
+        denseAssembly(box.nodes(), tets, blocks) + denseAssembly(box.nodes(), subset, subsetBlocks);
+    SparseAssembler A(box.nodes(), tets);
+    for (const auto* list : {&subset, &rotated}) {
+        const bool isRotated = list == &rotated;
+        A.setZero();
+        for (std::size_t e = 0; e < tets.size(); ++e) A.addElementMatrix(tets[e], blocks[e]);
+        for (std::size_t e = 0; e < list->size(); ++e) A.addElementMatrix((*list)[e], isRotated ? rotatedBlocks[e] : subsetBlocks[e]);
+        EXPECT_EQ(A.getLookedUpElementCount(), isRotated ? 0 : static_cast<int>(subset.size()));
+        EXPECT_EQ(A.getSearchedElementCount(), isRotated ? static_cast<int>(subset.size()) : 0);
+        EXPECT_LT(maxAbsDiff(fullMatrix(A).toDense(), expected), 1e-12);
+    }
 }
 
 TEST(SparseAssembler, FixedDofsAreIdentityRowsAndColumns) {
