@@ -34,6 +34,22 @@ void FixedConstraint::addFixedDofs(std::vector<int>& dofs) const {
         for (int axis = 0; axis < 3; ++axis) dofs.push_back(3 * node + axis);
 }
 
+void PartialFixedConstraint::init(Scene& scene) {
+    const int n = findNodeMechanicalObject(*this, scene).getNodeCount();
+    if (fixAll.get() && indices.isSet()) fail(indices, "give either indices or fixAll=\"true\", not both");
+    if (!fixAll.get() && !indices.isSet()) fail("give the nodes to hold: indices (e.g. \"@box.indices\") or fixAll=\"true\"");
+    nodes_ = checkedNodes(*this, indices, n, fixAll.get());
+    if (nodes_.empty()) fail(indices, "no node to fix (an empty list; check the BoxROI it comes from)");
+    const auto& axes = fixedDirections.get();
+    if (axes[0] == 0 && axes[1] == 0 && axes[2] == 0) fail(fixedDirections, "no direction is fixed (\"0 0 0\"): flag at least one axis");
+}
+
+void PartialFixedConstraint::addFixedDofs(std::vector<int>& dofs) const {
+    for (int node : nodes_)
+        for (int axis = 0; axis < 3; ++axis)
+            if (fixedDirections.get()[axis]) dofs.push_back(3 * node + axis);
+}
+
 void BoxROI::init(Scene& scene) {
     if (box.get().empty() || box.get().size() % 6 != 0)
         fail(box, "expected 6 numbers per box (xmin ymin zmin xmax ymax zmax), got " + std::to_string(box.get().size()));

@@ -1,6 +1,9 @@
 #pragma once
 // Loads and boundary conditions of the node's soft body, with SOFA's names.
 //   FixedConstraint indices: those nodes do not move (their DOFs are projected out of the system).
+//   PartialFixedConstraint indices|fixAll fixedDirections: only the flagged axes of those nodes are
+//     held (x, y, z: 1 fixed, 0 free), e.g. "1 0 0" for a symmetry plane x = const; the DOFs
+//     3*node + axis are projected out as FixedConstraint's are.
 //   BoxROI box: the indices of the rest positions inside one or more boxes, for indices="@box.indices".
 //   ConstantForceField indices forces|totalForce: constant nodal forces (mN); totalForce is shared
 //     equally by the indices.
@@ -17,6 +20,19 @@ public:
     Attr<std::vector<int>> indices{this, "indices", {}, "", "Fixed nodes (0-based, mesh order)", Check().required()};
     void init(Scene& scene) override;
     void addFixedDofs(std::vector<int>& dofs) const override;
+};
+
+class PartialFixedConstraint : public Component, public SoftProjection {
+public:
+    Attr<std::vector<int>> indices{this, "indices", {}, "", "Nodes whose flagged axes are fixed (0-based, mesh order)"};
+    Attr<bool> fixAll{this, "fixAll", false, "", "Every node of the body (instead of indices)"};
+    Attr<std::vector<int>> fixedDirections{this, "fixedDirections", {1, 1, 1}, "",
+                                           "Fixed axes x y z: 1 fixed, 0 free (e.g. 1 0 0 holds x only)", Check().count({3}).range(0, 1)};
+    void init(Scene& scene) override;
+    void addFixedDofs(std::vector<int>& dofs) const override;
+
+private:
+    std::vector<int> nodes_;
 };
 
 class BoxROI : public Component {

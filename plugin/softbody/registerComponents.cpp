@@ -17,6 +17,7 @@ void registerSoftBodyComponents(Registry& r) {
     r.add<UniformMass>("UniformMass", "The same mass on every node (totalMass or vertexMass)");
     r.add<MeshMatrixMass>("MeshMatrixMass", "Mass from a density on the tetrahedra, consistent or lumped");
     r.add<FixedConstraint>("FixedConstraint", "Nodes that do not move (projected out of the system)");
+    r.add<PartialFixedConstraint>("PartialFixedConstraint", "Nodes held along some axes only (fixedDirections), e.g. on symmetry planes");
     r.add<BoxROI>("BoxROI", "Indices of the points inside boxes (for indices=\"@box.indices\")");
     r.add<ConstantForceField>("ConstantForceField", "Constant nodal forces (forces per node or a total force)");
     r.add<RestShapeSpringsForceField>("RestShapeSpringsForceField", "Springs pulling nodes back to their rest positions");

@@ -193,3 +193,41 @@ TEST(SoftBodyDiagnostics, MeshWithoutTetrahedra) {
                        "TetrahedronFEMForceField 'fem': needs tetrahedra, but MeshLoader 'loader' has none (4 points, 0 triangles): a surface mesh, "
                        "or a mesh file cut short?");
 }
+
+// ---- PartialFixedConstraint ----
+
+TEST(SoftBodyDiagnostics, PartialFixedDirectionsWrongCount) {
+    std::string partial = R"(        <PartialFixedConstraint name="sym" indices="0 1" fixedDirections="1 0"/>)";
+    expectSceneError(softScene({kFem, partial}), 7, col(partial, "fixedDirections"),
+                     "PartialFixedConstraint 'sym': attribute 'fixedDirections': expected 3 values, got 2");
+}
+
+TEST(SoftBodyDiagnostics, PartialFixedDirectionsNotZeroOrOne) {
+    std::string partial = R"(        <PartialFixedConstraint name="sym" indices="0 1" fixedDirections="1 2 0"/>)";
+    expectSceneError(softScene({kFem, partial}), 7, col(partial, "fixedDirections"),
+                     "PartialFixedConstraint 'sym': attribute 'fixedDirections': expected a value <= 1, got 2");
+    std::string negative = R"(        <PartialFixedConstraint name="sym" indices="0 1" fixedDirections="1 -1 0"/>)";
+    expectSceneError(softScene({kFem, negative}), 7, col(negative, "fixedDirections"),
+                     "PartialFixedConstraint 'sym': attribute 'fixedDirections': expected indices >= 0, got -1");
+}
+
+TEST(SoftBodyDiagnostics, PartialFixedNoDirection) {
+    std::string partial = R"(        <PartialFixedConstraint name="sym" indices="0 1" fixedDirections="0 0 0"/>)";
+    expectSceneError(softScene({kFem, partial}), 7, col(partial, "fixedDirections"),
+                     "PartialFixedConstraint 'sym': attribute 'fixedDirections': no direction is fixed (\"0 0 0\"): flag at least one axis");
+}
+
+TEST(SoftBodyDiagnostics, PartialFixedIndicesAndFixAll) {
+    std::string both = R"(        <PartialFixedConstraint name="sym" indices="0 1" fixAll="true"/>)";
+    expectSceneError(softScene({kFem, both}), 7, col(both, "indices"),
+                     "PartialFixedConstraint 'sym': attribute 'indices': give either indices or fixAll=\"true\", not both");
+    std::string neither = R"(        <PartialFixedConstraint name="sym" fixedDirections="1 0 0"/>)";
+    expectSceneError(softScene({kFem, neither}), 7, col(neither, "<PartialFixedConstraint"),
+                     "PartialFixedConstraint 'sym': give the nodes to hold: indices (e.g. \"@box.indices\") or fixAll=\"true\"");
+}
+
+TEST(SoftBodyDiagnostics, PartialFixedIndexOutOfRange) {
+    std::string partial = R"(        <PartialFixedConstraint name="sym" indices="3 12" fixedDirections="0 1 0"/>)";
+    expectSceneError(softScene({kFem, partial}), 7, col(partial, "indices"),
+                     "PartialFixedConstraint 'sym': attribute 'indices': index 12 is out of range (the body has 12 nodes)");
+}
