@@ -2,6 +2,7 @@
 
 #include "core/Scene.h"
 #include "softbody/MechanicalObject.h"
+#include "softbody/MeshTopology.h"
 
 #include <numeric>
 
@@ -20,6 +21,12 @@ std::vector<int> checkedNodes(const Component& user, const Attr<std::vector<int>
         if (i >= nodeCount)
             user.fail(indices, "index " + std::to_string(i) + " is out of range (the body has " + std::to_string(nodeCount) + " nodes)");
     return indices.get();
+}
+
+// "MeshTopology 'topology'", as messages name the mesh a component uses.
+std::string describeMesh(const MeshSource& mesh) {
+    const auto* component = dynamic_cast<const Component*>(&mesh);
+    return component ? component->describe() : std::string("the node's mesh");
 }
 
 }  // namespace
@@ -62,16 +69,65 @@ void BoxROI::init(Scene& scene) {
     std::vector<Vec3> points = position.get();
     if (!position.isSet()) points = findNodeMechanicalObject(*this, scene).rest_position.get();
     // A point is selected when it lies inside (or on the boundary of) any box.
+    auto insideAnyBox = [&b](const Vec3& p) {
+        for (size_t k = 0; k < b.size(); k += 6)
+            if (p.x() >= b[k] && p.y() >= b[k + 1] && p.z() >= b[k + 2] && p.x() <= b[k + 3] && p.y() <= b[k + 4] && p.z() <= b[k + 5])
+                return true;
+        return false;
+    };
     std::vector<int> inside;
     for (size_t i = 0; i < points.size(); ++i)
-        for (size_t k = 0; k < b.size(); k += 6) {
-            const Vec3& p = points[i];
-            if (p.x() >= b[k] && p.y() >= b[k + 1] && p.z() >= b[k + 2] && p.x() <= b[k + 3] && p.y() <= b[k + 4] && p.z() <= b[k + 5]) {
-                inside.push_back(static_cast<int>(i));
-                break;
-            }
-        }
+        if (insideAnyBox(points[i])) inside.push_back(static_cast<int>(i));
     indices.set(inside);
+
+    // Tetrahedra of the node's mesh (none when it has no mesh, or several candidates: the points
+    // alone are still selected): all nodes inside (strict) or the centroid inside.
+    const MeshSource* mesh = findNodeMesh(*this, scene, ambiguity_);
+    if (!mesh || mesh->getTetrahedra().empty()) {
+        if (strict.isSet())
+            fail(strict, "applies to the tetrahedra of the node's mesh, but " +
+                             (mesh ? describeMesh(*mesh) + " has none"
+                                   : !ambiguity_.empty() ? "it has no single mesh (" + ambiguity_ + ")"
+                                                         : "the node (" + getNode()->getPath() + ") has no mesh") +
+                             ": remove strict, or add the tetrahedral MeshTopology to the node");
+        return;
+    }
+    tetrahedraSource_ = describeMesh(*mesh);
+    const std::vector<fem::Tet>& tets = mesh->getTetrahedra();
+    meshTetrahedra_ = tets.size();
+    std::vector<char> isInside(points.size(), 0);
+    for (int i : inside) isInside[static_cast<size_t>(i)] = 1;
+    std::vector<int> selected, corners;
+    for (size_t e = 0; e < tets.size(); ++e) {
+        const fem::Tet& t = tets[e];
+        for (int node : t)
+            if (node >= static_cast<int>(points.size()))
+                fail("tetrahedron " + std::to_string(e) + " of " + tetrahedraSource_ + " has node " + std::to_string(node) + ", but the " +
+                     std::to_string(points.size()) + " points to select from end at " + std::to_string(points.size() - 1));
+        bool in = true;
+        if (strict.get()) {
+            for (int node : t) in = in && isInside[static_cast<size_t>(node)];
+        } else {
+            const Vec3 c = 0.25 * (points[t[0]] + points[t[1]] + points[t[2]] + points[t[3]]);
+            in = insideAnyBox(c);
+        }
+        if (!in) continue;
+        selected.push_back(static_cast<int>(e));
+        corners.insert(corners.end(), t.begin(), t.end());
+    }
+    tetrahedraInROI.set(corners);
+    tetrahedronIndices.set(selected);
+}
+
+std::string BoxROI::explainNoTetrahedra() const {
+    if (!tetrahedronIndices.get().empty()) return "";
+    if (!ambiguity_.empty()) return describe() + " has no tetrahedra to select from: " + ambiguity_;
+    if (tetrahedraSource_.empty())
+        return describe() + " has no tetrahedra to select from: its node (" + getNode()->getPath() +
+               ") has no tetrahedral mesh (add the body's MeshTopology there)";
+    return describe() + " selects none of the " + std::to_string(meshTetrahedra_) + " tetrahedra of " + tetrahedraSource_ + " (strict=\"" +
+           (strict.get() ? "true\": all 4 nodes" : "false\": the centroid") + " inside a box; check box=\"" + formatValue(box.get()) +
+           "\")";
 }
 
 void ConstantForceField::init(Scene& scene) {

@@ -1,6 +1,7 @@
 #include "softbody/MeshTopology.h"
 
 #include "core/Scene.h"
+#include "softbody/BoundaryConditions.h"
 
 namespace soro {
 
@@ -34,30 +35,50 @@ void MeshTopology::init(Scene& scene) {
     for (size_t i = 0; i < f.size(); i += 3) triangles_.push_back({f[i], f[i + 1], f[i + 2]});
 }
 
-const MeshSource* findNodeMesh(const Component& user, Scene& scene) {
+const MeshSource* findNodeMesh(const Component& user, Scene& scene, std::string& ambiguity) {
     const MeshSource* topology = nullptr;
     const MeshSource* loader = nullptr;
-    int loaders = 0;
+    int topologies = 0, loaders = 0;
     for (const auto& c : user.getNode()->getComponents()) {
         if (auto* t = dynamic_cast<const MeshTopology*>(c.get())) {
-            if (topology) user.fail("the node holds several MeshTopology components; name one with a link");
             scene.requireInitialized(*c);
             topology = t;
+            ++topologies;
         } else if (auto* m = dynamic_cast<const MeshSource*>(c.get())) {
             scene.requireInitialized(*c);
             loader = m;
             ++loaders;
         }
     }
-    if (topology) return topology;
-    if (loaders > 1) user.fail("the node holds several mesh loaders and no MeshTopology; add <MeshTopology src=\"@loader\"/>");
-    return loader;
+    ambiguity.clear();
+    if (topologies > 1) ambiguity = "the node holds several MeshTopology components; name one with a link";
+    else if (topologies == 0 && loaders > 1) ambiguity = "the node holds several mesh loaders and no MeshTopology; add <MeshTopology src=\"@loader\"/>";
+    if (!ambiguity.empty()) return nullptr;
+    return topology ? topology : loader;
+}
+
+const MeshSource* findNodeMesh(const Component& user, Scene& scene) {
+    std::string ambiguity;
+    const MeshSource* mesh = findNodeMesh(user, scene, ambiguity);
+    if (!ambiguity.empty()) user.fail(ambiguity);
+    return mesh;
 }
 
 const MeshSource& findNodeTetrahedra(const Component& user, Scene& scene) {
     const MeshSource* mesh = findNodeMesh(user, scene);
     if (!mesh) user.fail("needs tetrahedra: add a MeshTopology (or a mesh loader) to its node");
     if (mesh->getTetrahedra().empty()) {
+        // Tetrahedra from a data link (a BoxROI's tetrahedraInROI): say where the empty list comes from.
+        const auto* topology = dynamic_cast<const MeshTopology*>(mesh);
+        if (topology && !topology->tetrahedra.getLinkText().empty()) {
+            const std::string& link = topology->tetrahedra.getLinkText();
+            const size_t slash = link.rfind('/');
+            std::string error;
+            const Component* from = resolveComponentLink(*topology->getNode(), link.substr(0, link.find('.', slash == std::string::npos ? 0 : slash)), error);
+            const auto* box = dynamic_cast<const BoxROI*>(from);
+            user.fail("needs tetrahedra, but " + topology->describe() + " has none: its tetrahedra=\"" + link + "\" is empty" +
+                      (box ? ": " + box->explainNoTetrahedra() : std::string()));
+        }
         const auto* source = dynamic_cast<const Component*>(mesh);
         user.fail("needs tetrahedra, but " + (source ? source->describe() : std::string("the node's mesh")) + " has none (" +
                   std::to_string(mesh->getPositions().size()) + " points, " + std::to_string(mesh->getTriangles().size()) +

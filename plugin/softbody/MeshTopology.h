@@ -27,6 +27,8 @@ private:
 // The mesh of a node: its MeshTopology, else its only mesh loader; nullptr if none. Throws
 // SceneError (at `user`) when the node has several candidates.
 const MeshSource* findNodeMesh(const Component& user, Scene& scene);
+// Same without throwing for several candidates: nullptr, and why in `ambiguity` (else cleared).
+const MeshSource* findNodeMesh(const Component& user, Scene& scene, std::string& ambiguity);
 // The node's mesh, which must hold tetrahedra; throws SceneError (at `user`) naming what is
 // missing: no mesh at all, or a mesh without tetrahedra (a surface mesh, a file cut short).
 const MeshSource& findNodeTetrahedra(const Component& user, Scene& scene);
