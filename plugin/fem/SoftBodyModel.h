@@ -18,7 +18,9 @@ namespace soro::fem {
 struct SoftBodyModel {
     int nodeCount = 0;
     std::vector<Tet> tetrahedra;                    // the element pattern shared by force fields and masses
-    std::vector<const ForceField*> forceFields;     // not owned
+    // Not owned. Each one's elements are tetrahedra of `tetrahedra`: all of them, or a subset (a
+    // stiffer layer) in any order; their energies, forces and stiffnesses add up.
+    std::vector<const ForceField*> forceFields;
     Eigen::VectorXd lumpedMass;                     // 3n, kg per DOF (empty: no mass)
     const MeshMatrixMass* consistentMass = nullptr; // used instead of lumpedMass in M when set and not lumped
     std::vector<int> fixedDofs;                     // 3*node + axis

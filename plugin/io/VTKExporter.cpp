@@ -5,7 +5,7 @@
 #include "io/WriteState.h"
 #include "softbody/MechanicalObject.h"
 #include "softbody/MeshTopology.h"
-#include "softbody/SoftBodyParts.h"
+#include "fem/TetForceField.h"
 
 #include <algorithm>
 #include <cmath>
@@ -41,15 +41,14 @@ void VTKExporter::init(Scene& scene) {
             fail(fields, "field '" + field + "' is listed twice");
     }
 
-    // vonMises: the node's force fields, on the mesh's tetrahedra.
+    // vonMises: the force fields of the body, the node's on the mesh's tetrahedra (then the body's
+    // tetrahedra are the mesh's, and the child nodes' fields index them).
     if (hasField("vonMises")) {
-        for (const auto& c : getNode()->getComponents())
-            if (auto* ff = dynamic_cast<const SoftForceField*>(c.get())) {
-                scene.requireInitialized(*c);
-                if (ff->getForceField().getElements().getTetrahedra() != mesh_->getTetrahedra())
-                    fail(fields, "vonMises: the tetrahedra of " + c->describe() + " differ from those of the node's mesh");
-                forceFields_.push_back(&ff->getForceField());
-            }
+        BodyForceFields found = findBodyForceFields(*body_, scene);
+        for (const BodyForceField& f : found.fields)
+            if (!f.isSubset && f.field->getElements().getTetrahedra() != mesh_->getTetrahedra())
+                fail(fields, "vonMises: the tetrahedra of " + f.component->describe() + " differ from those of the node's mesh");
+        forceFields_ = std::move(found.fields);
         if (forceFields_.empty())
             fail(fields, "vonMises needs a force field in " + getNode()->getPath() +
                              " (a TetrahedronFEMForceField or TetrahedronHyperelasticFEMForceField); without one, "
@@ -98,7 +97,7 @@ void appendDataArray(std::string& out, const char* name, int components, const d
 // ---- VtuFormatter ----
 
 VtuFormatter::VtuFormatter(const MechanicalObject& body, const std::vector<fem::Tet>& tetrahedra, std::vector<std::string> fields,
-                           std::vector<const fem::TetForceField*> forceFields)
+                           std::vector<BodyForceField> forceFields)
     : body_(body), cellCount_(tetrahedra.size()), fields_(std::move(fields)), forceFields_(std::move(forceFields)) {
     // Connectivity, offsets and types do not change: formatted once.
     std::string connectivity, offsets, types;
@@ -143,13 +142,13 @@ std::string VtuFormatter::format(const SimTK::State& state) const {
     }
     out += "      </PointData>\n";
 
-    // Cell data: von Mises summed over the force fields; undefined elements as -1.
+    // Cell data: von Mises summed over the force fields on each cell; undefined elements as -1.
     out += "      <CellData>\n";
     if (vonMises) {
         std::vector<double> stress(cellCount_, 0.0);
-        for (const fem::TetForceField* ff : forceFields_) {
-            std::vector<double> s = ff->calcVonMisesStress(soft.x);
-            for (size_t e = 0; e < s.size(); ++e) stress[e] += s[e];
+        for (const BodyForceField& ff : forceFields_) {
+            std::vector<double> s = ff.field->calcVonMisesStress(soft.x);
+            for (size_t e = 0; e < s.size(); ++e) stress[static_cast<size_t>(ff.bodyElements[e])] += s[e];
         }
         for (double& s : stress)
             if (!std::isfinite(s)) s = -1.0;

@@ -8,10 +8,15 @@
 //   displacement  point data, 3 components: x - rest (mm)
 //   velocity      point data, 3 components: v (mm/s)
 //   vonMises      cell data: von Mises stress of each tetrahedron (kPa), from
-//                 fem::TetForceField::calcVonMisesStress of the node's force fields; with several
-//                 force fields, the sum of their values (an upper bound of the von Mises stress of
-//                 the summed stresses). An element where a model is undefined (an inverted
-//                 NeoHookean element) is written as -1.
+//                 fem::TetForceField::calcVonMisesStress of the force fields acting on the body:
+//                 the node's and those of child nodes on a subset of its tetrahedra
+//                 (softbody/BodyForceFields.h). Per tetrahedron, the sum of the values of the fields
+//                 acting on it (a stiffer layer's added to its cells only). The fields act in
+//                 parallel (same strain), so their stresses add up; the sum of their von Mises
+//                 values is that of the summed stress when the stress tensors are proportional
+//                 (linear or corotational fields with the same Poisson ratio: SoftRobots' stiffer
+//                 layer) and an upper bound otherwise. An element where a model is undefined (an
+//                 inverted NeoHookean element) is written as -1.
 // ASCII data arrays, 17 significant digits. Each file is written to "<file>.tmp" then renamed,
 // and the .pvd is rewritten completely after every exported sample, so whenever the run stops
 // the .pvd is a complete XML document listing only complete files.
@@ -20,9 +25,10 @@
 // (same fields), not listed in the .pvd (which lists the regular samples only).
 //
 // Needs a MechanicalObject and a mesh (MeshTopology or MeshLoader) in its node, with the same
-// number of nodes; vonMises also needs a force field on the same tetrahedra.
+// number of nodes; vonMises also needs a force field on the body, the node's on the mesh's tetrahedra.
 #include "core/Component.h"
 #include "fem/ForceField.h"
+#include "softbody/BodyForceFields.h"
 
 namespace SimTK {
 class State;
@@ -32,23 +38,21 @@ namespace soro {
 
 class MechanicalObject;
 class MeshSource;
-namespace fem {
-class TetForceField;
-}
 
 // The text of the .vtu files of one soft body (the format above) at given States: the cells are
-// formatted once. `fields` are names of VTKExporter::getFieldNames(); vonMises sums `forceFields`.
+// formatted once. `fields` are names of VTKExporter::getFieldNames(); vonMises sums `forceFields`
+// into the cells of their elements (BodyForceField::bodyElements index `tetrahedra`).
 class VtuFormatter {
 public:
     VtuFormatter(const MechanicalObject& body, const std::vector<fem::Tet>& tetrahedra, std::vector<std::string> fields,
-                 std::vector<const fem::TetForceField*> forceFields = {});
+                 std::vector<BodyForceField> forceFields = {});
     std::string format(const SimTK::State& state) const;
 
 private:
     const MechanicalObject& body_;
     size_t cellCount_;
     std::vector<std::string> fields_;
-    std::vector<const fem::TetForceField*> forceFields_;
+    std::vector<BodyForceField> forceFields_;
     std::string cells_;  // connectivity, offsets and types
 };
 
@@ -70,7 +74,7 @@ public:
     // Model data found in init().
     const MechanicalObject& getBody() const { return *body_; }
     const MeshSource& getMesh() const { return *mesh_; }
-    const std::vector<const fem::TetForceField*>& getForceFields() const { return forceFields_; }
+    const std::vector<BodyForceField>& getForceFields() const { return forceFields_; }
     // The base path without extension, relative to the output directory.
     const std::string& getBaseName() const { return baseName_; }
     bool hasField(const std::string& field) const;
@@ -78,7 +82,7 @@ public:
 private:
     const MechanicalObject* body_ = nullptr;
     const MeshSource* mesh_ = nullptr;
-    std::vector<const fem::TetForceField*> forceFields_;  // for vonMises only
+    std::vector<BodyForceField> forceFields_;  // for vonMises only
     std::string baseName_;
 };
 

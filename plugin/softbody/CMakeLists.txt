@@ -1,4 +1,5 @@
 target_sources(soro PRIVATE
+  BodyForceFields.cpp
   BoundaryConditions.cpp
   Masses.cpp
   MechanicalObject.cpp

@@ -60,16 +60,33 @@ const SoftBodyState& MechanicalObject::getState(const SimTK::State& state) const
 
 SoftBodyState& MechanicalObject::updState(SimTK::State& state) const { return variable_->upd(state); }
 
-MechanicalObject& findNodeMechanicalObject(const Component& user, Scene& scene) {
+namespace {
+// The only MechanicalObject of `node`, or nullptr; throws SceneError (at `user`) when it has several.
+MechanicalObject* findOnlyMechanicalObject(const Component& user, const Node& node) {
     MechanicalObject* found = nullptr;
-    for (const auto& c : user.getNode()->getComponents())
+    for (const auto& c : node.getComponents())
         if (auto* mo = dynamic_cast<MechanicalObject*>(c.get())) {
-            if (found) user.fail("the node holds several MechanicalObjects; put each soft body in its own node");
+            if (found) user.fail("the node " + node.getPath() + " holds several MechanicalObjects; put each soft body in its own node");
             found = mo;
         }
+    return found;
+}
+}  // namespace
+
+MechanicalObject& findNodeMechanicalObject(const Component& user, Scene& scene) {
+    MechanicalObject* found = findOnlyMechanicalObject(user, *user.getNode());
     if (!found) user.fail("needs a MechanicalObject in its node (" + user.getNode()->getPath() + ")");
     scene.requireInitialized(*found);
     return *found;
+}
+
+MechanicalObject& findBodyMechanicalObject(const Component& user, Scene& scene) {
+    for (const Node* node = user.getNode(); node; node = node->getParent())
+        if (MechanicalObject* found = findOnlyMechanicalObject(user, *node)) {
+            scene.requireInitialized(*found);
+            return *found;
+        }
+    user.fail("needs a MechanicalObject in its node (" + user.getNode()->getPath() + ") or in an ancestor node");
 }
 
 }  // namespace soro

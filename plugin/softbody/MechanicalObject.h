@@ -57,5 +57,10 @@ private:
 
 // The MechanicalObject of `user`'s node; throws SceneError (at `user`) when there is none or several.
 MechanicalObject& findNodeMechanicalObject(const Component& user, Scene& scene);
+// The MechanicalObject of the nearest node holding one, `user`'s own or else its ancestors' (SOFA's
+// context lookup), for the force fields that may sit in a child node of their body (a subset of its
+// tetrahedra, softbody/BodyForceFields.h). Throws SceneError (at `user`) when no node up to the
+// root has one, or when that node has several.
+MechanicalObject& findBodyMechanicalObject(const Component& user, Scene& scene);
 
 }  // namespace soro

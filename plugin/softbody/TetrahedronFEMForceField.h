@@ -8,6 +8,13 @@
 // gradient of the corotated energy and its exact Hessian, including the derivative of R
 // (docs/fem.md). method="small" takes no formulation.
 // youngModulus (kPa) and poissonRatio (in [0, 0.5)) are one value or one per tetrahedron.
+//
+// Both force fields act on the tetrahedra of their node's mesh and the MechanicalObject of their
+// node. In a node without a MechanicalObject (a child node of the body), they act on that of the
+// nearest ancestor node holding one, as SOFA's context lookup does, with the tetrahedra of their own
+// node's mesh: a subset of the body's (its node count and positions are the body's; each
+// tetrahedron one of the body's, checked by the body's solver), added to the body's other force
+// fields (softbody/BodyForceFields.h: SoftRobots' stiffer layer on a BoxROI's tetrahedraInROI).
 #include "core/Component.h"
 #include "softbody/SoftBodyParts.h"
 

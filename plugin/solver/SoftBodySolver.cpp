@@ -1,6 +1,7 @@
 #include "solver/SoftBodySolver.h"
 
 #include "core/Scene.h"
+#include "softbody/BodyForceFields.h"
 #include "softbody/MechanicalObject.h"
 #include "softbody/SoftBodyParts.h"
 #include "solver/SparseLDLSolver.h"
@@ -31,13 +32,6 @@ void SoftBodySolver::init(Scene& scene) {
             continue;
         }
         scene.requireInitialized(part);
-        if (auto* ff = dynamic_cast<const SoftForceField*>(&part)) {
-            const fem::TetForceField& field = ff->getForceField();
-            if (model_.tetrahedra.empty()) model_.tetrahedra = field.getElements().getTetrahedra();
-            else if (model_.tetrahedra != field.getElements().getTetrahedra())
-                part.fail("its tetrahedra differ from those of the other force fields of the node");
-            model_.forceFields.push_back(&field);
-        }
         if (auto* mass = dynamic_cast<const SoftMass*>(&part)) {
             mass->addLumpedMass(lumped);
             model_.consistentMass = mass->getConsistentMass();
@@ -52,6 +46,11 @@ void SoftBodySolver::init(Scene& scene) {
         if (auto* linear = dynamic_cast<const SparseLDLSolver*>(&part)) blasThreads_ = linear->blasThreads.get();
     }
     if (solvers > 1) fail("the node has several soft-body solvers; keep one");
+    // The force fields: the node's, and those of child nodes without a MechanicalObject on some of
+    // the body's tetrahedra (softbody/BodyForceFields.h); the body's tetrahedra are the pattern.
+    BodyForceFields fields = findBodyForceFields(*body_, scene);
+    model_.tetrahedra = std::move(fields.tetrahedra);
+    for (const BodyForceField& f : fields.fields) model_.forceFields.push_back(f.field);
     if (model_.forceFields.empty() && !hasSprings)
         fail("the node has no force field (add a TetrahedronFEMForceField or TetrahedronHyperelasticFEMForceField)");
     std::sort(model_.fixedDofs.begin(), model_.fixedDofs.end());

@@ -1,6 +1,8 @@
 #pragma once
 // Common part of the soft-body solvers (StaticSolver, EulerImplicitSolver): they gather the
-// components of their node by role (softbody/SoftBodyParts.h) into one fem::SoftBodyModel, add
+// components of their node by role (softbody/SoftBodyParts.h), with the force fields of the child
+// nodes that have no MechanicalObject of their own (on some of the body's tetrahedra, added to the
+// others: softbody/BodyForceFields.h), into one fem::SoftBodyModel, add
 // gravity from the node context on the lumped masses, and advance the node's MechanicalObject at
 // every sample (phase Solve, before controllers and outputs). The initial sample (k = 0) is the
 // initial state; solving starts at k = 1.

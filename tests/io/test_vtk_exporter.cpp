@@ -4,6 +4,7 @@
 
 #include "fem/TetForceField.h"
 #include "mesh/MeshReader.h"
+#include "softbody/BoundaryConditions.h"
 #include "softbody/SoftBodyParts.h"
 
 #include <pugixml.hpp>
@@ -159,4 +160,36 @@ TEST(VTKExporter, VonMisesNeedsAForceField) {
                                      "\"/>\n        <MechanicalObject src=\"@loader\"/>\n        <VTKExporter name=\"vtk\" fields=\"vonMises\"/>\n    </Node>\n");
     auto [line, column] = lineColumn(xml, "fields=");
     expectSceneError(xml, line, column, "VTKExporter 'vtk': attribute 'fields': vonMises needs a force field in /Body");
+}
+
+TEST(VTKExporter, VonMisesAddsTheFieldsOfChildNodesOnTheirCells) {
+    // A stiffer layer (E = 300, the body's 150, same Poisson ratio) on the tetrahedra whose centroid
+    // has x < 20, in a child node: each cell's value is the body field's plus, on the layer's cells,
+    // the layer's. Same strain and Poisson ratio: the layer's stress is twice the body's there.
+    auto dir = freshDirectory("vtk-subset");
+    const std::string xml = beamScene(writeBeamMesh(dir), R"(        <BoxROI name="layerBox" box="-1 -1 -1 20 11 11" strict="false"/>
+        <Node name="layer">
+            <MeshTopology name="container" position="@../loader.position" tetrahedra="@../layerBox.tetrahedraInROI"/>
+            <TetrahedronFEMForceField name="stiff" method="large" youngModulus="300" poissonRatio="0.45"/>
+        </Node>
+        <VTKExporter filename="vtk/beam" fields="vonMises"/>)");
+    auto scene = Scene::loadText(xml, "layer.xml");
+    Simulation simulation(*scene);
+    runScene(simulation, 3, dir / "out");
+    const Eigen::VectorXd& x = beamBody(*scene).getState(simulation.getState()).x;
+    const std::vector<double> body = beamForceField(*scene).calcVonMisesStress(x);
+    const std::vector<double> layer =
+        dynamic_cast<SoftForceField&>(*scene->findComponent("Beam/layer/stiff")).getForceField().calcVonMisesStress(x);
+    const std::vector<int>& cells = dynamic_cast<BoxROI&>(*scene->findComponent("Beam/layerBox")).tetrahedronIndices.get();
+    ASSERT_EQ(layer.size(), cells.size());
+    ASSERT_EQ(cells.size(), 12u);  // 2 of the 4 cells
+    std::vector<double> expected = body;
+    for (size_t i = 0; i < cells.size(); ++i) {
+        expected[static_cast<size_t>(cells[i])] += layer[i];
+        EXPECT_NEAR(layer[i], 2 * body[static_cast<size_t>(cells[i])], 1e-9 * layer[i]) << "cell " << cells[i];
+    }
+    const std::vector<double> written = readDataArray(dir / "out" / "vtk" / vtuName("beam", 3), "vonMises");
+    ASSERT_EQ(written.size(), expected.size());
+    for (size_t e = 0; e < expected.size(); ++e) EXPECT_DOUBLE_EQ(written[e], expected[e]) << "cell " << e;
+    EXPECT_GT(*std::max_element(expected.begin(), expected.end()), 1e-3);
 }

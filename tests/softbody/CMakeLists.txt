@@ -1,1 +1,1 @@
-soro_add_test(softbody_tests test_softbody.cpp test_scenes.cpp test_softbody_diagnostics.cpp test_partial_fixed_constraint.cpp test_boxroi.cpp)
+soro_add_test(softbody_tests test_softbody.cpp test_scenes.cpp test_softbody_diagnostics.cpp test_boxroi.cpp test_subset_force_field.cpp test_partial_fixed_constraint.cpp)

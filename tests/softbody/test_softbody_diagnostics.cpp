@@ -231,3 +231,103 @@ TEST(SoftBodyDiagnostics, PartialFixedIndexOutOfRange) {
     expectSceneError(softScene({kFem, partial}), 7, col(partial, "indices"),
                      "PartialFixedConstraint 'sym': attribute 'indices': index 12 is out of range (the body has 12 nodes)");
 }
+
+// ---- Force fields in a child node (a subset of the body's tetrahedra) and BoxROI's tetrahedra ----
+
+namespace {
+
+// A child node "stiffLayer" of the body with `lines`, then its force field 'stiff'.
+std::string childLayer(const std::vector<std::string>& lines) {
+    std::string text = "        <Node name=\"stiffLayer\">\n";
+    for (const auto& l : lines) text += "            " + l + "\n";
+    return text + "            <TetrahedronFEMForceField name=\"stiff\" youngModulus=\"300\" poissonRatio=\"0.45\"/>\n        </Node>";
+}
+
+const std::string kStiff = "<TetrahedronFEMForceField name=\"stiff\"";
+const std::string kSolver = "        <StaticSolver name=\"solver\"/>";
+
+// A mesh file of one tetrahedron (4 nodes).
+const std::string& oneTetMesh() {
+    static const std::string path = [] {
+        auto p = freshDirectory("softbody-diagnostics-one-tet") / "tet.vtk";
+        writeFile(p, "# vtk DataFile Version 3.0\ntet\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 double\n"
+                     "0 0 0\n1 0 0\n0 1 0\n0 0 1\nCELLS 1 5\n4 0 1 2 3\nCELL_TYPES 1\n10\n");
+        return p.string();
+    }();
+    return path;
+}
+
+}  // namespace
+
+TEST(SoftBodyDiagnostics, SubsetFieldMeshWithAnotherNodeCount) {
+    const std::string xml = softScene({kFem, childLayer({"<MeshLoader name=\"other\" filename=\"" + oneTetMesh() + "\"/>"})});
+    expectSceneErrorAt(xml, kStiff,
+                       "TetrahedronFEMForceField 'stiff': the mesh has 4 nodes but MechanicalObject 'dofs' has 12 (in /Beam): a force field in "
+                       "a child node numbers the tetrahedra with the body's nodes, so its mesh holds all of them (e.g. "
+                       "position=\"@../loader.position\")");
+}
+
+TEST(SoftBodyDiagnostics, SubsetFieldMeshElsewhere) {
+    const std::string xml =
+        softScene({kFem, childLayer({"<MeshLoader name=\"moved\" filename=\"" + boxMesh() + "\" translation=\"1 0 0\"/>"})});
+    expectSceneErrorAt(xml, kStiff,
+                       "TetrahedronFEMForceField 'stiff': node 0 of its node's mesh is at (1 0 0) but node 0 of MechanicalObject 'dofs' is at "
+                       "(0 0 0) at rest: a force field in a child node uses the body's nodes (e.g. position=\"@../loader.position\")");
+}
+
+TEST(SoftBodyDiagnostics, SubsetTetrahedronNotInTheBody) {
+    // Nodes 0 2 3 6 span two cells of the 2 x 1 x 1 box: a positive tetrahedron, but not one of the mesh's.
+    const std::string xml = softScene(
+        {kFem, kSolver, childLayer({"<MeshTopology name=\"container\" position=\"@../loader.position\" tetrahedra=\"0 2 3 6\"/>"})});
+    expectSceneErrorAt(xml, kStiff,
+                       "TetrahedronFEMForceField 'stiff': tetrahedron 0 of its node's mesh (nodes 0 2 3 6) is not a tetrahedron of "
+                       "MechanicalObject 'dofs' (those of TetrahedronFEMForceField 'fem' in /Beam): a force field in a child node acts on "
+                       "some of the body's tetrahedra, e.g. tetrahedra=\"@../box.tetrahedraInROI\" from a BoxROI of the body's node");
+}
+
+TEST(SoftBodyDiagnostics, SubsetFromAnEmptyBoxSelection) {
+    const std::string box = R"(        <BoxROI name="layer" box="10 10 10 11 11 11" strict="false"/>)";
+    const std::string xml = softScene({kFem, box, kSolver,
+                                       childLayer({"<MeshTopology name=\"container\" position=\"@../loader.position\" "
+                                                   "tetrahedra=\"@../layer.tetrahedraInROI\"/>"})});
+    expectSceneErrorAt(xml, kStiff,
+                       "TetrahedronFEMForceField 'stiff': needs tetrahedra, but MeshTopology 'container' has none: its "
+                       "tetrahedra=\"@../layer.tetrahedraInROI\" is empty: BoxROI 'layer' selects none of the 12 tetrahedra of MeshTopology "
+                       "'topology' (strict=\"false\": the centroid inside a box; check box=\"10 10 10 11 11 11\")");
+}
+
+namespace {
+// A body on a point list (one tetrahedron's corners), no mesh in its node, and `lines`.
+std::string pointsScene(const std::vector<std::string>& lines) {
+    std::string body = "    <Node name=\"Points\">\n"
+                       "        <MechanicalObject name=\"dofs\" position=\"0 0 0  1 0 0  0 1 0  0 0 1\"/>\n";
+    for (const auto& l : lines) body += l + "\n";
+    return sceneXml(body + "    </Node>\n");
+}
+}  // namespace
+
+TEST(SoftBodyDiagnostics, TetrahedraInRoiOfANodeWithoutTetrahedra) {
+    const std::string xml = pointsScene({R"(        <BoxROI name="box" box="-1 -1 -1 2 2 2"/>)",
+                                         childLayer({"<MeshTopology name=\"container\" position=\"@../dofs.rest_position\" "
+                                                     "tetrahedra=\"@../box.tetrahedraInROI\"/>"})});
+    expectSceneErrorAt(xml, kStiff,
+                       "TetrahedronFEMForceField 'stiff': needs tetrahedra, but MeshTopology 'container' has none: its "
+                       "tetrahedra=\"@../box.tetrahedraInROI\" is empty: BoxROI 'box' has no tetrahedra to select from: its node (/Points) "
+                       "has no tetrahedral mesh (add the body's MeshTopology there)");
+}
+
+TEST(SoftBodyDiagnostics, BoxRoiStrictWithoutTetrahedra) {
+    const std::string box = R"(        <BoxROI name="box" box="-1 -1 -1 2 2 2" strict="false"/>)";
+    expectSceneErrorAt(pointsScene({box}), "strict=",
+                       "BoxROI 'box': attribute 'strict': applies to the tetrahedra of the node's mesh, but the node (/Points) has no mesh: "
+                       "remove strict, or add the tetrahedral MeshTopology to the node");
+}
+
+TEST(SoftBodyDiagnostics, SubsetFieldOfABodyWithoutTetrahedra) {
+    const std::string xml = pointsScene(
+        {kSolver, childLayer({"<MeshTopology name=\"container\" position=\"@../dofs.rest_position\" tetrahedra=\"0 1 2 3\"/>"})});
+    expectSceneErrorAt(xml, kStiff,
+                       "TetrahedronFEMForceField 'stiff': acts on MechanicalObject 'dofs' of /Points, which has no tetrahedra: a force field "
+                       "in a child node takes a subset of the body's, so the body's node needs its tetrahedral mesh (a MeshTopology) or a "
+                       "force field on all of them");
+}
