@@ -14,4 +14,11 @@ struct TetMesh {
 // Nodes are numbered i + (nx+1)*(j + (ny+1)*k). Throws std::invalid_argument if a count < 1.
 TetMesh makeBoxMesh(const Vec3& size, int nx, int ny, int nz);
 
+// Appends the Kuhn subdivision of one hexahedron with the corner nodes corners[c], c = d0 + 2 d1
+// + 4 d2 (d = 0 or 1 along its three local axes): the six monotone paths from corner 0 to corner
+// 7, each tetrahedron ordered positively on mesh.points. Each face is cut along the diagonal
+// through its lowest corner, so hexahedra whose local axes run the same way along every shared
+// face make a conforming mesh (also curved ones, e.g. shells).
+void addKuhnTetrahedra(const std::array<int, 8>& corners, TetMesh& mesh);
+
 }  // namespace soro::fem
