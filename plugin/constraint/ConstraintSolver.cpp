@@ -288,14 +288,16 @@ private:
         for (size_t r = 0; r < held.size(); ++r) H.row(static_cast<Eigen::Index>(r)) = rows.row(held[r]);
         Eigen::MatrixXd U;
         Eigen::VectorXd d;
-        if (!actuators.empty()) {
-            Eigen::MatrixXd J, G;
-            step_.calcGeometricStiffness(x, lambda, J, G);
+        Eigen::MatrixXd J, G;
+        step_.calcGeometricStiffness(x, lambda, J, G, true);  // the cavities' stiffness goes into K below
+        if (J.rows() > 0) {
             const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(0.5 * (G + G.transpose()));
             U = J.transpose() * eigen.eigenvectors();
             d = eigen.eigenvalues();
         }
-        const fem::StabilityReport report = quasiStatic_->calcStability(x, H, U, d);
+        std::function<void(fem::SparseAssembler&)> addSparse;
+        if (step_.hasSparseStiffness()) addSparse = [&](fem::SparseAssembler& K) { step_.addSparseStiffness(x, lambda, K); };
+        const fem::StabilityReport report = quasiStatic_->calcStability(x, H, U, d, addSparse);
         ConstraintSpace& space = step_.updSpace();
         space.stability = report.stable ? 1 : 0;
         space.unstableDirections = report.unstableDirections;

@@ -110,6 +110,14 @@ void ConstraintStep::calcGeometricStiffness(const Eigen::VectorXd& x, const Eige
     }
 }
 
+void ConstraintStep::addSparseStiffness(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda, fem::SparseAssembler& K) const {
+    const auto& actuators = component_.getActuators();
+    for (size_t i = 0; i < actuators.size(); ++i)
+        if (actuators[i]->hasSparseStiffness())
+            actuators[i]->forEachStiffnessBlock(x, lambda[static_cast<Eigen::Index>(i)],
+                                                [&](int a, int b, const Eigen::Matrix3d& B) { K.addNodeBlock(a, b, B); });
+}
+
 void ConstraintStep::addSparseStiffnessProduct(const Eigen::VectorXd& u, Eigen::VectorXd& out) const {
     if (sparseX_.size() == 0) return;
     const auto& actuators = component_.getActuators();
@@ -132,13 +140,7 @@ fem::Compliance ConstraintStep::linearize(SoftBodyStepper& stepper, const Eigen:
     {
         PhaseTimer timer(space_.timing.factorization);
         if (refactor && tensions && hasSparseStiffness_ && quasiStatic) {
-            const auto& actuators = component_.getActuators();
-            auto addStiffness = [&](fem::SparseAssembler& K) {
-                for (size_t i = 0; i < actuators.size(); ++i)
-                    if (actuators[i]->hasSparseStiffness())
-                        actuators[i]->forEachStiffnessBlock(x, (*tensions)[static_cast<Eigen::Index>(i)],
-                                                            [&](int a, int b, const Eigen::Matrix3d& B) { K.addNodeBlock(a, b, B); });
-            };
+            auto addStiffness = [&](fem::SparseAssembler& K) { addSparseStiffness(x, *tensions, K); };
             factor = &quasiStatic->updOperatorFactor(x, addStiffness, sparseInFactor);
             sparseX_ = sparseInFactor ? x : Eigen::VectorXd();
             sparseLambda_ = sparseInFactor ? *tensions : Eigen::VectorXd();

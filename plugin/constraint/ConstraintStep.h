@@ -65,6 +65,10 @@ public:
     // (block diagonal): all of them, or (denseOnly) those without a sparse stiffness.
     void calcGeometricStiffness(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda, Eigen::MatrixXd& J, Eigen::MatrixXd& G,
                                 bool denseOnly = false) const;
+    // K += the sparse actuators' stiffness (Actuator::hasSparseStiffness) at x and tensions lambda,
+    // into the body's pattern (its couplings hold their node pairs).
+    void addSparseStiffness(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda, fem::SparseAssembler& K) const;
+    bool hasSparseStiffness() const { return hasSparseStiffness_; }
     // out += the sparse actuators' stiffness (Actuator::hasSparseStiffness) times u, at the x and
     // tensions of the last linearize that factored it into the operator (nothing otherwise): the
     // part of the exact Jacobian that is in the factor rather than in the Compliance's J, G.

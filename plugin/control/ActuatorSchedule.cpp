@@ -22,18 +22,18 @@ void ActuatorSchedule::init(Scene& scene) {
         fail(values, "expected one value per time (" + std::to_string(t.size()) + "), got " + std::to_string(values.get().size()));
     for (size_t i = 1; i < t.size(); ++i)
         if (!(t[i] > t[i - 1])) fail(times, "times must increase: " + formatValue(t[i]) + " s after " + formatValue(t[i - 1]) + " s");
-    // The ConstraintSolver that drives the actuator.
-    for (Component* c : scene.getComponents())
-        if (auto* s = dynamic_cast<ConstraintSolver*>(c)) {
-            scene.requireInitialized(*s);
-            const auto& actuators = s->getActuators();
-            const auto found = std::find(actuators.begin(), actuators.end(), actuator_);
-            if (found != actuators.end()) {
-                solver_ = s;
-                index_ = static_cast<int>(found - actuators.begin());
-            }
-        }
+    // The ConstraintSolver that drives the actuator: in its node or above (the actuator checked
+    // there is exactly one). Its index among that solver's actuators is found when the run starts:
+    // the solver's init may need this component's node initialized first.
+    for (const Node* node = actuator_->getNode(); node && !solver_; node = node->getParent())
+        for (const auto& c : node->getComponents())
+            if (auto* s = dynamic_cast<const ConstraintSolver*>(c.get())) solver_ = s;
     if (!solver_) fail(actuator, actuator_->describe() + " is driven by no ConstraintSolver");
+}
+
+int ActuatorSchedule::getActuatorIndex() const {
+    const auto& actuators = solver_->getActuators();
+    return static_cast<int>(std::find(actuators.begin(), actuators.end(), actuator_) - actuators.begin());
 }
 
 double ActuatorSchedule::calcValue(double time) const {
@@ -50,7 +50,8 @@ namespace {
 
 class ScheduleTask : public SampleTask {
 public:
-    ScheduleTask(const ActuatorSchedule& component, const RunContext& context) : component_(component), context_(context) {}
+    ScheduleTask(const ActuatorSchedule& component, const RunContext& context)
+        : component_(component), context_(context), index_(component.getActuatorIndex()) {}
     Phase getPhase() const override { return Phase::Control; }
     void atSample(const SampleInfo& sample, SimTK::State&) override {
         if (!solverTask_) solverTask_ = dynamic_cast<ConstraintSolverTask*>(context_.findTask(component_.getSolver()));
@@ -58,13 +59,14 @@ public:
         ActuatorCommand command;
         command.kind = component_.valueType.get() == "displacement" ? ActuatorCommand::Kind::Displacement : ActuatorCommand::Kind::Force;
         command.value = component_.calcValue(next);
-        solverTask_->setCommand(component_.getActuatorIndex(), command);
+        solverTask_->setCommand(index_, command);
     }
 
 private:
     const ActuatorSchedule& component_;
     RunContext context_;
     ConstraintSolverTask* solverTask_ = nullptr;
+    int index_;
 };
 
 }  // namespace

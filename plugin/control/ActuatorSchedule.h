@@ -29,12 +29,12 @@ public:
     // The value at time t (piecewise linear, held outside [times.front(), times.back()]).
     double calcValue(double t) const;
     const ConstraintSolver& getSolver() const { return *solver_; }
-    int getActuatorIndex() const { return index_; }
+    // Its actuator's index among the solver's (after the scene's init).
+    int getActuatorIndex() const;
 
 private:
     const Actuator* actuator_ = nullptr;
     const ConstraintSolver* solver_ = nullptr;
-    int index_ = -1;
 };
 
 }  // namespace soro

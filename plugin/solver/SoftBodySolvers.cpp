@@ -59,10 +59,11 @@ public:
     void zeroFixed(Eigen::VectorXd& v) const override { newton_.getModel().zeroFixed(v); }
     bool hasPotential() const override { return newton_.getModel().hasPotential(); }
     fem::StabilityReport calcStability(const Eigen::VectorXd& x, const Eigen::MatrixXd& held, const Eigen::MatrixXd& U,
-                                       const Eigen::VectorXd& d) override {
+                                       const Eigen::VectorXd& d, const std::function<void(fem::SparseAssembler&)>& addExtra) override {
         fem::SparseAssembler K = newton_.updMatrix();  // a copy: the pattern shared, the values its own
         try {
             newton_.getModel().assembleNewtonStiffness(x, K);
+            if (addExtra) addExtra(K);
         } catch (const std::exception& e) {
             throw std::runtime_error(solver_.describe() + ": the stability check: " + e.what());
         }

@@ -64,9 +64,10 @@ public:
     // Whether the equilibrium x is stable with the constraint rows `held` (m x 3n: cables whose
     // length is held) and the low-rank term U diag(d) U^T (the cables' geometric stiffness) added
     // to the body's tangent (fem/Stability.h; the tangent of the Newton iterations,
-    // fem::SoftBodyModel::assembleNewtonStiffness).
+    // fem::SoftBodyModel::assembleNewtonStiffness), with addExtra's terms added to it (the
+    // cavities' sparse stiffness; empty: none).
     virtual fem::StabilityReport calcStability(const Eigen::VectorXd& x, const Eigen::MatrixXd& held, const Eigen::MatrixXd& U,
-                                               const Eigen::VectorXd& d) = 0;
+                                               const Eigen::VectorXd& d, const std::function<void(fem::SparseAssembler&)>& addExtra) = 0;
     QuasiStaticStepper* asQuasiStatic() override { return this; }
     DynamicStepper* asDynamic() override { return nullptr; }
 };

@@ -146,3 +146,62 @@ TEST(SoftRobotsTrunk, PullingS2By30mmWithL1At10mmCollapsesS2sViaPointPair) {
 }
 
 }  // namespace
+
+// ---- the PneuNet finger (pneumatic: SurfacePressureConstraint) ----
+
+const char* kPneuNetMesh = "softrobots-pneunet/pneunetCutCoarse.vtk";
+
+TEST(SoftRobotsPneuNet, PressureRampBendsTheFingerAndInflatesTheCavity) {
+    // The quasi-static ramp 0 -> 1.5 kPa over 100 samples: the pressure follows the schedule, the
+    // cavity's volume grows and the tip rises monotonically; each sample's volume growth equals the
+    // measured volume minus the STL's (8887.5 mm3), and W_aa (mm3/kPa) is positive.
+    SKIP_WITHOUT(kPneuNetMesh);
+    RobotRun run("pneunet_finger.xml", "Finger/constraints", 101);
+    ASSERT_EQ(run.samples.size(), 102u);
+    for (size_t k = 1; k < run.samples.size(); ++k) {
+        const ConstraintSpace& s = run.samples[k];
+        EXPECT_NEAR(s.lambda[0], std::min(1.5, 0.015 * static_cast<double>(k)), 1e-12) << "sample " << k;
+        EXPECT_NEAR(s.deltaA[0], s.cableLength[0] - 8887.5, 1e-6) << "sample " << k;
+        EXPECT_GT(s.Waa(0, 0), 0);
+        if (k >= 2 && k <= 100) {
+            EXPECT_GT(s.deltaA[0], run.samples[k - 1].deltaA[0]) << "sample " << k;
+            EXPECT_GT(s.deltaE[0], run.samples[k - 1].deltaE[0]) << "sample " << k;
+        }
+    }
+    std::printf("PneuNet at 1.5 kPa: tip height %.4f mm (rest 25), volume growth %.3f mm3, W_aa %.3f mm3/kPa, W_ea %.4f mm/kPa\n",
+                run.last().deltaE[0], run.last().deltaA[0], run.last().Waa(0, 0), run.last().Wea(0, 0));
+}
+
+TEST(SoftRobotsPneuNet, QuasiStaticAndDynamicEquilibriaAgree) {
+    // The same ramp, damped dynamics (the tutorial's Rayleigh 0.1/0.1), settled after 3 s, against
+    // the quasi-static equilibrium at 1.5 kPa.
+    SKIP_WITHOUT(kPneuNetMesh);
+    RobotRun quasiStatic("pneunet_finger.xml", "Finger/constraints", 101);
+    RobotRun dynamic("pneunet_finger_dynamic.xml", "Finger/constraints", 300);
+    const double still = dynamic.effectorMotionOverLast(30);
+    std::printf("PneuNet: quasi-static tip %s, dynamic %s (still to %.2g mm); volume growth %.4f / %.4f mm3\n",
+                format(quasiStatic.last().deltaE).c_str(), format(dynamic.last().deltaE).c_str(), still, quasiStatic.last().deltaA[0],
+                dynamic.last().deltaA[0]);
+    EXPECT_LT(still, 0.005);
+    EXPECT_LT((quasiStatic.last().deltaE - dynamic.last().deltaE).norm(), 0.05);
+    EXPECT_LT(std::abs(quasiStatic.last().deltaA[0] - dynamic.last().deltaA[0]), 1e-3 * quasiStatic.last().deltaA[0]);
+}
+
+TEST(SoftRobotsPneuNet, ClosedLoopCorrectsThePayloadThatTheOpenLoopMisses) {
+    // pneunet_cpc.xml / pneunet_opc.xml: the fingertip driven 4 mm up by its pressure on a plant
+    // that carries an unmodelled 30 mN payload, in closed loop (Eq. 18 on the measured tip) and in
+    // open loop (the observer's tip). The plant's own tip (no sensor noise) over the last 0.2 s.
+    SKIP_WITHOUT(kPneuNetMesh);
+    const double goal = 29;
+    auto finalError = [&](const std::string& scene) {
+        RobotRun run(scene, "Plant/constraints", 150);
+        double worst = 0;
+        for (size_t k = run.samples.size() - 20; k < run.samples.size(); ++k) worst = std::max(worst, std::abs(run.samples[k].deltaE[0] - goal));
+        return worst;
+    };
+    const double closed = finalError("pneunet_cpc.xml"), open = finalError("pneunet_opc.xml");
+    std::printf("PneuNet tip error over the last 0.2 s: closed loop %.4f mm, open loop %.4f mm (ratio %.1f)\n", closed, open, open / closed);
+    EXPECT_GT(open, 1.0) << "the payload makes the open loop miss";
+    EXPECT_LT(closed, 0.2) << "within a few sensor sigmas (0.05 mm)";
+    EXPECT_GT(open, 3 * closed);
+}
