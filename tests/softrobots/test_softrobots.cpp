@@ -196,18 +196,15 @@ TEST(SoftRobotsPneuNet, ClosedLoopCorrectsThePayloadThatTheOpenLoopMisses) {
     // noise) over the last 0.2 s.
     SKIP_WITHOUT(kPneuNetMesh);
     const double goal = 29;
-    auto finalError = [&](const std::string& scene, const std::string& mode) {
-        RobotRun run(scene, "Plant/constraints", 150, {{"Control/controller.mode", mode}});
+    auto finalError = [&](const std::string& scene) {
+        RobotRun run(scene, "Plant/constraints", 150);
         double worst = 0;
         for (size_t k = run.samples.size() - 20; k < run.samples.size(); ++k) worst = std::max(worst, std::abs(run.samples[k].deltaE[0] - goal));
         return worst;
     };
-    for (const std::string mode : {"force"}) {
-        const double closed = finalError("pneunet_cpc.xml", mode), open = finalError("pneunet_opc.xml", mode);
-        std::printf("PneuNet tip error over the last 0.2 s, %s mode: closed loop %.4f mm, open loop %.4f mm (ratio %.1f)\n", mode.c_str(),
-                    closed, open, open / closed);
-        EXPECT_GT(open, 1.0) << mode << ": the payload makes the open loop miss";
-        EXPECT_LT(closed, 0.2) << mode << ": within a few sensor sigmas (0.05 mm)";
-        EXPECT_GT(open, 3 * closed) << mode;
-    }
+    const double closed = finalError("pneunet_cpc.xml"), open = finalError("pneunet_opc.xml");
+    std::printf("PneuNet tip error over the last 0.2 s: closed loop %.4f mm, open loop %.4f mm (ratio %.1f)\n", closed, open, open / closed);
+    EXPECT_GT(open, 1.0) << "the payload makes the open loop miss";
+    EXPECT_LT(closed, 0.2) << "within a few sensor sigmas (0.05 mm)";
+    EXPECT_GT(open, 3 * closed);
 }
