@@ -192,19 +192,23 @@ TEST(SoftRobotsPneuNet, ClosedLoopCorrectsThePayloadThatTheOpenLoopMisses) {
     // that carries an unmodelled 30 mN payload, in closed loop (the measured tip) and in open loop
     // (the observer's tip), with Eq. 18 (force mode: pressure increments; the pump gets W_aa dp,
     // Eq. 8). With one actuator and one row Eq. 23 (displacement mode) is the same law:
-    // -mu J^+ e = -mu W_aa W_ea^+ e (the runs agree to 1e-13 mm). The plant's own tip (no sensor
-    // noise) over the last 0.2 s.
+    // -mu J^+ e = -mu W_aa W_ea^+ e (the runs agree to 1e-13 mm). Then the same on a plant 30 %
+    // softer as well (E 350 kPa, its stiff layer 1050 kPa). The plant's own tip (no sensor noise) over the last 0.2 s.
     SKIP_WITHOUT(kPneuNetMesh);
     const double goal = 29;
-    auto finalError = [&](const std::string& scene) {
-        RobotRun run(scene, "Plant/constraints", 150);
+    auto finalError = [&](const std::string& scene, const std::vector<AttributeOverride>& plant) {
+        RobotRun run(scene, "Plant/constraints", 150, plant);
         double worst = 0;
         for (size_t k = run.samples.size() - 20; k < run.samples.size(); ++k) worst = std::max(worst, std::abs(run.samples[k].deltaE[0] - goal));
         return worst;
     };
-    const double closed = finalError("pneunet_cpc.xml"), open = finalError("pneunet_opc.xml");
-    std::printf("PneuNet tip error over the last 0.2 s: closed loop %.4f mm, open loop %.4f mm (ratio %.1f)\n", closed, open, open / closed);
-    EXPECT_GT(open, 1.0) << "the payload makes the open loop miss";
-    EXPECT_LT(closed, 0.2) << "within a few sensor sigmas (0.05 mm)";
-    EXPECT_GT(open, 3 * closed);
+    for (const auto& plant : {std::vector<AttributeOverride>{}, std::vector<AttributeOverride>{{"Plant/fem.youngModulus", "350"}, {"Plant/StiffLayer/fem.youngModulus", "1050"}}}) {
+        const char* which = plant.empty() ? "payload" : "payload, 30 % softer";
+        const double closed = finalError("pneunet_cpc.xml", plant), open = finalError("pneunet_opc.xml", plant);
+        std::printf("PneuNet tip error over the last 0.2 s (%s): closed loop %.4f mm, open loop %.4f mm (ratio %.1f)\n", which, closed,
+                    open, open / closed);
+        EXPECT_GT(open, 1.0) << which << ": the plant's difference makes the open loop miss";
+        EXPECT_LT(closed, 0.2) << which << ": within a few sensor sigmas (0.05 mm)";
+        EXPECT_GT(open, 3 * closed) << which;
+    }
 }
