@@ -16,6 +16,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -126,5 +128,27 @@ inline std::string readFile(const std::filesystem::path& path) {
 }
 
 inline std::string scenePath(const std::string& name) { return std::string(SORO_SOURCE_DIR) + "/scenes/" + name; }
+
+// The reference data outside the repository (../shared/data) that a scene or a file it includes
+// (<Include file="...">) reads, if it is missing: such scenes are skipped, as the tests of that
+// data are.
+inline std::optional<std::filesystem::path> missingSharedData(const std::filesystem::path& scene) {
+    std::ifstream in(scene);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    for (const std::string key : {" filename=\"", " file=\""}) {
+        for (size_t at = text.find(key); at != std::string::npos; at = text.find(key, at + 1)) {
+            const size_t begin = at + key.size(), end = text.find('"', begin);
+            const std::string file = text.substr(begin, end - begin);
+            const std::filesystem::path resolved = scene.parent_path() / file;
+            if (key == " file=\"") {
+                if (resolved.extension() != ".xml" || !std::filesystem::exists(resolved)) continue;
+                if (auto missing = missingSharedData(resolved)) return missing;
+            } else if (file.find("shared/data/") != std::string::npos && !std::filesystem::exists(resolved)) {
+                return resolved;
+            }
+        }
+    }
+    return std::nullopt;
+}
 
 }  // namespace soro::test

@@ -177,6 +177,13 @@ TEST(SweepFile, EveryShippedSweepReadsAndItsVariantsBuild) {
     for (const auto& entry : std::filesystem::recursive_directory_iterator(std::string(SORO_SOURCE_DIR) + "/scenes")) {
         if (!entry.is_regular_file() || entry.path().extension() != ".xml" || readFile(entry.path()).find("<Sweep ") == std::string::npos) continue;
         SCOPED_TRACE(entry.path().string());
+        // A sweep of a scene on reference data outside the repository (../shared/data) that is absent: skipped.
+        const std::string text = readFile(entry.path());
+        const size_t scene = text.find(" scene=\"") + 8;
+        if (auto missing = missingSharedData(entry.path().parent_path() / text.substr(scene, text.find('"', scene) - scene))) {
+            std::printf("skipped %s: %s is absent (reference data)\n", entry.path().c_str(), missing->c_str());
+            continue;
+        }
         ++sweeps;
         SweepPlan plan(entry.path().string());
         std::vector<int> all;
