@@ -6,6 +6,10 @@
 #include "../core/SceneTestUtil.h"
 #include "../softbody/SoftTestUtil.h"
 
+#include "constraint/ConstraintSolver.h"
+#include "softbody/MechanicalObject.h"
+#include "solver/Simulation.h"
+
 #include <unistd.h>
 
 #include <filesystem>
@@ -79,6 +83,24 @@ inline std::string cableBeam(const std::string& method, const std::string& north
     return cableBeamScene(method,
                           {{"North", "north", "50 5 9  99 5 9", "-10 5 9", north}, {"East", "east", "50 9 5  99 9 5", "-10 9 5", east}},
                           solver, extra);
+}
+
+// A run of a beam scene for `samples` samples: the constraint space of Beam/constraints at the
+// last sample and the body's positions. `name` names the scene file and the output directory.
+struct BeamResult {
+    ConstraintSpace space;
+    Eigen::VectorXd x;
+};
+inline BeamResult runBeamScene(const std::string& xml, long samples, const std::string& name) {
+    auto scene = Scene::loadText(xml, name + ".xml");
+    Simulation simulation(*scene);
+    RunOptions options;
+    options.samples = samples;
+    options.outputDirectory = freshDirectory(name + "-run").string();
+    simulation.run(options);
+    auto* task = dynamic_cast<ConstraintSolverTask*>(simulation.findTask(*scene->findComponent("Beam/constraints")));
+    auto* body = dynamic_cast<MechanicalObject*>(scene->findComponent("Beam/dofs"));
+    return {task->getConstraintSpace(), body->getState(simulation.getState()).x};
 }
 
 }  // namespace soro::test

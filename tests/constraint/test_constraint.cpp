@@ -13,23 +13,8 @@ using namespace soro::test;
 
 namespace {
 
-struct Result {
-    ConstraintSpace space;
-    Eigen::VectorXd x;
-};
-
-Result run(const std::string& xml, long samples) {
-    auto scene = Scene::loadText(xml, "cables.xml");
-    Simulation simulation(*scene);
-    RunOptions options;
-    options.samples = samples;
-    options.outputDirectory = freshDirectory("cables-run").string();
-    simulation.run(options);
-    auto* solver = scene->findComponent("Beam/constraints");
-    auto* task = dynamic_cast<ConstraintSolverTask*>(simulation.findTask(*solver));
-    auto* body = dynamic_cast<MechanicalObject*>(scene->findComponent("Beam/dofs"));
-    return {task->getConstraintSpace(), body->getState(simulation.getState()).x};
-}
+using Result = BeamResult;
+Result run(const std::string& xml, long samples) { return runBeamScene(xml, samples, "cables"); }
 
 // A two-sided cable (SOFA-like) pulled with a given tension.
 std::string force(double f) { return "valueType=\"force\" minForce=\"-1e9\" value=\"" + formatValue(f) + "\""; }

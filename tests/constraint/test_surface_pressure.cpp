@@ -62,21 +62,8 @@ std::string cavityBeam(const std::string& method, const std::string& attributes,
     return xml;
 }
 
-struct Result {
-    ConstraintSpace space;
-    Eigen::VectorXd x;
-};
-Result run(const std::string& xml, long samples) {
-    auto scene = Scene::loadText(xml, "cavity.xml");
-    Simulation simulation(*scene);
-    RunOptions options;
-    options.samples = samples;
-    options.outputDirectory = freshDirectory("cavity-run").string();
-    simulation.run(options);
-    auto* task = dynamic_cast<ConstraintSolverTask*>(simulation.findTask(*scene->findComponent("Beam/constraints")));
-    auto* body = dynamic_cast<MechanicalObject*>(scene->findComponent("Beam/dofs"));
-    return {task->getConstraintSpace(), body->getState(simulation.getState()).x};
-}
+using Result = BeamResult;
+Result run(const std::string& xml, long samples) { return runBeamScene(xml, samples, "cavity"); }
 
 std::string pressure(double p) { return "valueType=\"pressure\" value=\"" + formatValue(p) + "\""; }
 
