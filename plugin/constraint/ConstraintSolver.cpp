@@ -168,7 +168,10 @@ public:
         double checkMs = 0;
 
         if (sample.index == 0) {
-            // The initial sample: the constraint space at rest, no motion.
+            // The initial sample: the constraint space at rest, no motion (a dynamic operator with
+            // the initial pressures' stiffness in it).
+            if (dynamic_) step_.setUpDynamicStep(*dynamic_, x, lambdaPrev);
+            if (dynamic_ && checkStepper_) step_.setUpDynamicStep(*checkStepper_->asDynamic(), x, lambdaPrev);
             if (reuse_) reuse_->atInitialSample(x);
             else step_.linearize(*stepper_, x);
         } else if (quasiStatic_) {
@@ -316,8 +319,7 @@ private:
         Eigen::VectorXd lambda = lambdaPrev;
         for (int s = 0; s < dynamic_->getSubsteps(); ++s) {
             const Eigen::VectorXd lambdaStart = lambda;
-            Eigen::VectorXd load = step_.calcExternalForce();
-            if (m > 0) load += step_.calcActuatorRows(x).transpose() * lambdaStart;
+            const Eigen::VectorXd load = step_.setUpDynamicStep(*dynamic_, x, lambdaStart);
             {
                 PhaseTimer timer(space.timing.freeMotion);
                 dynamic_->freeMotionSubstep(x, v, load);

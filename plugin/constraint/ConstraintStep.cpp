@@ -118,6 +118,45 @@ void ConstraintStep::addSparseStiffness(const Eigen::VectorXd& x, const Eigen::V
                                                 [&](int a, int b, const Eigen::Matrix3d& B) { K.addNodeBlock(a, b, B); });
 }
 
+Eigen::VectorXd ConstraintStep::setUpDynamicStep(DynamicStepper& stepper, const Eigen::VectorXd& x, const Eigen::VectorXd& lambda) const {
+    const auto& actuators = component_.getActuators();
+    Eigen::VectorXd load = calcExternalForce();
+    Eigen::MatrixXd row(1, x.size());
+    for (size_t i = 0; i < actuators.size(); ++i) {
+        if (actuators[i]->hasSparseStiffness() || lambda[static_cast<Eigen::Index>(i)] == 0) continue;
+        row.setZero();
+        actuators[i]->addRow(x, row);
+        load += lambda[static_cast<Eigen::Index>(i)] * row.row(0).transpose();
+    }
+    if (!hasSparseStiffness_) return load;
+    // The followers: f(x) = sum lambda_i H_i(x)^T, K_f = -sum lambda_i d2 delta_i/dx2, P = -sum lambda_i delta_i(x).
+    std::vector<std::pair<const Actuator*, double>> followers;
+    for (size_t i = 0; i < actuators.size(); ++i)
+        if (actuators[i]->hasSparseStiffness() && lambda[static_cast<Eigen::Index>(i)] != 0)
+            followers.emplace_back(actuators[i], lambda[static_cast<Eigen::Index>(i)]);
+    fem::FollowerLoad follower;
+    if (!followers.empty()) {
+        follower.addForce = [followers](const Eigen::VectorXd& at, Eigen::VectorXd& f) {
+            Eigen::MatrixXd r(1, at.size());
+            for (const auto& [a, l] : followers) {
+                r.setZero();
+                a->addRow(at, r);
+                f += l * r.row(0).transpose();
+            }
+        };
+        follower.forEachStiffnessBlock = [followers](const Eigen::VectorXd& at, const std::function<void(int, int, const fem::Mat3&)>& add) {
+            for (const auto& [a, l] : followers) a->forEachStiffnessBlock(at, l, add);
+        };
+        follower.calcPotential = [followers](const Eigen::VectorXd& at) {
+            double P = 0;
+            for (const auto& [a, l] : followers) P -= l * a->calcDisplacement(at);
+            return P;
+        };
+    }
+    stepper.setFollowerLoad(std::move(follower));
+    return load;
+}
+
 void ConstraintStep::addSparseStiffnessProduct(const Eigen::VectorXd& u, Eigen::VectorXd& out) const {
     if (sparseX_.size() == 0) return;
     const auto& actuators = component_.getActuators();

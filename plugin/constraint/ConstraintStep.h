@@ -74,6 +74,12 @@ public:
     // part of the exact Jacobian that is in the factor rather than in the Compliance's J, G.
     void addSparseStiffnessProduct(const Eigen::VectorXd& u, Eigen::VectorXd& out) const;
 
+    // A dynamic step's load at tensions lambda held over the step, with the sparse actuators (a
+    // cavity's pressure) as a load that follows the body (fem::FollowerLoad: p dV/dx at the
+    // configuration the step reaches, its stiffness in the step's operator), set on the stepper,
+    // and the other actuators' forces H_a(x)^T lambda at the start x: returns f_ext plus those.
+    Eigen::VectorXd setUpDynamicStep(DynamicStepper& stepper, const Eigen::VectorXd& x, const Eigen::VectorXd& lambda) const;
+
     // Rows, operator factor and compliance at x (Eq. 4-5) into the space: W_aa, W_ea and
     // delta_free = delta(x) + H z, z = A^-1 r the Newton correction of a residual r (none: z = 0);
     // with tensions, the cables' geometric stiffness in A. The factor is the stepper's operator at

@@ -25,8 +25,8 @@ Eigen::VectorXd FactorReuse::solveSample(Eigen::VectorXd& x, Eigen::VectorXd& v,
                                          const Eigen::VectorXd& deltaAPrev, double& checkMs) {
     ConstraintSpace& space = step_.updSpace();
     const int m = step_.getActuatorCount();
-    Eigen::VectorXd load = step_.calcExternalForce();
-    if (m > 0) load += step_.calcActuatorRows(x).transpose() * lambdaPrev;
+    const Eigen::VectorXd load = step_.setUpDynamicStep(stepper_, x, lambdaPrev);
+    if (checkStepper_) step_.setUpDynamicStep(*checkStepper_, x, lambdaPrev);
     const Eigen::VectorXd xStart = x;
     // Refresh the factor at x_k when refactorEvery / refactorDisplacement / complianceTolerance say so.
     const double strain = calcDeformationChangeSinceFactor(x);

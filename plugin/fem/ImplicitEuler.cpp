@@ -84,9 +84,21 @@ void ImplicitEuler::calcInternalForce(const Eigen::VectorXd& x, Eigen::VectorXd&
     else model_.calcInternalForce(x, f);
 }
 
+void ImplicitEuler::addFollowerForce(const Eigen::VectorXd& x, Eigen::VectorXd& R) const {
+    if (!follower_.isEmpty()) follower_.addForce(x, R);
+}
+
+void ImplicitEuler::addFollowerStiffnessProduct(const Eigen::VectorXd& x, const Eigen::VectorXd& u, Eigen::VectorXd& out) const {
+    if (!follower_.forEachStiffnessBlock) return;
+    follower_.forEachStiffnessBlock(x, [&](int a, int b, const Mat3& B) { out.segment<3>(3 * a) += B * u.segment<3>(3 * b); });
+}
+
 void ImplicitEuler::factorSystem(const Eigen::VectorXd& x, double h, double stiffnessFactor, const NewtonReport& report) {
     try {
         addMassAndDamping(h, stiffnessFactor);
+        // K_f(x) on one triangle of the pattern (addNodeBlock keeps a <= b; both orders are visited).
+        if (follower_.forEachStiffnessBlock)
+            follower_.forEachStiffnessBlock(x, [&](int a, int b, const Mat3& B) { A_.addNodeBlock(a, b, B, 1.0); });
         try {
             solver_.factorize(A_);
         } catch (const NotPositiveDefiniteError&) {
@@ -126,6 +138,7 @@ void ImplicitEuler::stepWithHeldFactor(Eigen::VectorXd& x, Eigen::VectorXd& v, c
     }
     R += f + applyMass(v) / h;
     if (!pointMasses_.empty()) R += applyPointMasses(v) / h;
+    addFollowerForce(x, R);
     model_.zeroFixed(R);
     const Eigen::VectorXd dx = solver_.solve(R);
     v = dx / h;
@@ -147,6 +160,7 @@ void ImplicitEuler::step(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::Ve
     }
     R = fext + f - applyMass(-v / h);
     if (!pointMasses_.empty()) R -= applyPointMasses(-v / h);
+    addFollowerForce(x, R);
     model_.zeroFixed(R);
     report.residualHistory.push_back(R.norm());
     report.iterations = 1;
@@ -166,17 +180,20 @@ public:
         if (!e_.pointMasses_.empty()) Mv_ += e_.applyPointMasses(v);
     }
     void calcResidual(const Eigen::VectorXd& x, Eigen::VectorXd& R) override {
-        // R = f_ext + f_int(x) - (beta/h) K(x_n) u - M ((1/h^2 + alpha/h) u - v_n/h) - M_p (u/h^2 - v_n/h)
+        // R = f_ext + f_int(x) - (beta/h) K(x_n) u - M ((1/h^2 + alpha/h) u - v_n/h) - M_p (u/h^2 - v_n/h) + f_follow(x)
         e_.model_.calcInternalForce(x, R);
         const Eigen::VectorXd u = x - x_;
         R += fext_ - e_.applyMass(massFactor_ * u) + Mv_ / h_;
         if (!e_.pointMasses_.empty()) R -= e_.applyPointMasses(u / (h_ * h_));
         if (dampingFactor_ != 0) R -= dampingFactor_ * applyStartStiffness(u);
+        e_.addFollowerForce(x, R);
         e_.model_.zeroFixed(R);
     }
-    bool hasPotential() const override { return e_.model_.hasPotential(); }
+    bool hasPotential() const override {
+        return e_.model_.hasPotential() && (e_.follower_.isEmpty() || e_.follower_.calcPotential);
+    }
     double calcPotential(const Eigen::VectorXd& x, double& magnitude) override {
-        // Phi = W - f_ext.x + 1/2 (1/h^2 + alpha/h) u.M u + 1/2 u.M_p u / h^2 - u.(M + M_p) v_n/h + beta/(2h) u.K(x_n) u
+        // Phi = W - f_ext.x + 1/2 (1/h^2 + alpha/h) u.M u + 1/2 u.M_p u / h^2 - u.(M + M_p) v_n/h + beta/(2h) u.K(x_n) u + P_follow(x)
         const double W = e_.model_.calcStrainEnergy(x);
         const Eigen::VectorXd u = x - x_;
         double inertia = 0.5 * massFactor_ * u.dot(e_.applyMass(u));
@@ -184,11 +201,13 @@ public:
         const double momentum = u.dot(Mv_) / h_;
         double damping = 0;
         if (dampingFactor_ != 0) damping = 0.5 * dampingFactor_ * u.dot(applyStartStiffness(u));
-        magnitude = std::abs(W) + fext_.cwiseAbs().dot(x.cwiseAbs()) + std::abs(inertia) + std::abs(momentum) + std::abs(damping);
-        return W - fext_.dot(x) + inertia - momentum + damping;
+        const double follower = e_.follower_.isEmpty() ? 0.0 : e_.follower_.calcPotential(x);
+        magnitude = std::abs(W) + fext_.cwiseAbs().dot(x.cwiseAbs()) + std::abs(inertia) + std::abs(momentum) + std::abs(damping) +
+                    std::abs(follower);
+        return W - fext_.dot(x) + inertia - momentum + damping + follower;
     }
     void factorTangent(const Eigen::VectorXd& x, int iteration) override {
-        // J = (1/h^2 + alpha/h) M + K(x) + (beta/h) K(x_n); at x_n that is A = ... + (1 + beta/h) K(x_n).
+        // J = (1/h^2 + alpha/h) M + K(x) + (beta/h) K(x_n) + K_f(x); at x_n that is A = ... + (1 + beta/h) K(x_n) + K_f(x_n).
         NewtonReport report;
         report.iterations = iteration;
         if (x == x_) {
@@ -207,11 +226,12 @@ public:
     }
     void solveTangent(const Eigen::VectorXd& R, Eigen::VectorXd& dx) override { dx = e_.solver_.solve(R); }
     bool applyJacobian(const Eigen::VectorXd& x, const Eigen::VectorXd& v, Eigen::VectorXd& Jv) override {
-        // -dR/dx v = -(df_int/dx) v + (1/h^2 + alpha/h) M v + M_p v / h^2 + (beta/h) K(x_n) v
+        // -dR/dx v = -(df_int/dx) v + (1/h^2 + alpha/h) M v + M_p v / h^2 + (beta/h) K(x_n) v + K_f(x) v
         e_.model_.calcForceDerivative(x, v, Jv);
         Jv = e_.applyMass(massFactor_ * v) - Jv;
         if (!e_.pointMasses_.empty()) Jv += e_.applyPointMasses(v / (h_ * h_));
         if (dampingFactor_ != 0) Jv += dampingFactor_ * applyStartStiffness(v);
+        e_.addFollowerStiffnessProduct(x, v, Jv);
         e_.model_.zeroFixed(Jv);
         return true;
     }

@@ -20,10 +20,14 @@
 // tangent (addPositiveStiffness) in place of K(x): (1/h^2 + alpha/h) M + (1 + beta/h) K+(x);
 // getPositiveTangentFactorizations() counts those. Still not positive definite (a free node
 // without mass or stiffness): NewtonError.
+// A follower load (setFollowerLoad: a cavity's pressure) adds its f(x) to R at the configuration of
+// each residual and its stiffness K_f(x) = -df/dx to A (or J) at that of each factorization.
 // Fixed DOFs keep x and have v = 0.
 #include "fem/CholmodSolver.h"
 #include "fem/SoftBodyModel.h"
 #include "fem/StaticNewton.h"
+
+#include <functional>
 
 namespace soro::fem {
 
@@ -38,6 +42,26 @@ struct PointMass {
     Eigen::Vector4d weights = Eigen::Vector4d::Zero();
     Vec3 direction = Vec3::UnitZ();  // unit
     double mass = 0;                 // kg
+};
+
+// A load that follows the body within a step: a cavity's pressure p, held over the step, pushes
+// with p dV/dx(x) at the configuration x the step reaches, not at x_n (SurfacePressureConstraint in
+// dynamic solves). Its force f(x) goes into every residual of the step, and its stiffness
+// K_f = -df/dx into every operator, A += K_f(x) (no Rayleigh damping on it), so that the linearized
+// step is its first-order expansion and the Newton iterations keep converging quadratically. A
+// load whose stiffness is left out (forEachStiffnessBlock empty) is still followed, with a
+// tangent that misses it.
+struct FollowerLoad {
+    // f += f(x) (3n, mN).
+    std::function<void(const Eigen::VectorXd& x, Eigen::VectorXd& f)> addForce;
+    // add(a, b, B) for each 3x3 term B of K_f(x) between nodes a and b (both (a, b) and (b, a);
+    // several terms per pair add up), on node pairs of the model's pattern (SoftBodyModel::couplings).
+    std::function<void(const Eigen::VectorXd& x, const std::function<void(int, int, const Mat3&)>& add)> forEachStiffnessBlock;
+    // Its potential P(x) with f = -dP/dx (a pressure: -p V(x)) for the line search on the
+    // incremental potential; empty: the load is not conservative and the step uses the natural
+    // monotonicity test.
+    std::function<double(const Eigen::VectorXd& x)> calcPotential;
+    bool isEmpty() const { return !addForce; }
 };
 
 struct ImplicitEulerSettings {
@@ -71,6 +95,9 @@ public:
     // Throws std::invalid_argument for a node out of range, a fixed DOF among the nodes', a mass
     // < 0 or a direction that is not a unit vector.
     void setPointMasses(std::vector<PointMass> masses);
+    // The follower load of the next steps and factorizations (replacing an earlier one; an empty
+    // one removes it).
+    void setFollowerLoad(FollowerLoad load) { follower_ = std::move(load); }
     // The factor of the last A (by step or factorAt).
     CholmodSolver& updFactor() { return solver_; }
     SparseAssembler& updMatrix() { return A_; }
@@ -81,8 +108,9 @@ private:
     class System;
     // A_ = (1/h^2 + alpha/h) M + stiffnessFactor S (+ the point masses / h^2), S already in A_.
     void addMassAndDamping(double h, double stiffnessFactor);
-    // Adds the mass and damping to A_ (as above) and factors it; where that is not positive
-    // definite, factors (1/h^2 + alpha/h) M + (1 + beta/h) K+(x) instead. Throws NewtonError.
+    // Adds the mass and damping to A_ (as above) and the follower load's stiffness K_f(x), and
+    // factors it; where that is not positive definite, factors (1/h^2 + alpha/h) M + (1 + beta/h)
+    // K+(x) instead (without K_f). Throws NewtonError.
     void factorSystem(const Eigen::VectorXd& x, double h, double stiffnessFactor, const NewtonReport& report);
     // The globalized Newton step (newtonIterations > 1).
     void stepNewton(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& fext, double h);
@@ -90,6 +118,9 @@ private:
     Eigen::VectorXd applyPointMasses(const Eigen::VectorXd& u) const;
     // f_int(x): the one kept by factorAt when x is its configuration, computed otherwise.
     void calcInternalForce(const Eigen::VectorXd& x, Eigen::VectorXd& f) const;
+    // R += the follower load's force at x; out += K_f(x) u.
+    void addFollowerForce(const Eigen::VectorXd& x, Eigen::VectorXd& R) const;
+    void addFollowerStiffnessProduct(const Eigen::VectorXd& x, const Eigen::VectorXd& u, Eigen::VectorXd& out) const;
 
     const SoftBodyModel& model_;
     ImplicitEulerSettings settings_;
@@ -98,6 +129,7 @@ private:
     CholmodSolver solver_;
     Eigen::VectorXd factoredAt_, forceAtFactor_;  // x of the last factorAt and f_int(x) there
     std::vector<PointMass> pointMasses_;
+    FollowerLoad follower_;
     std::unique_ptr<SparseAssembler> startStiffness_;  // K(x_n) of the Newton step (its damping)
     int positiveTangentFactorizations_ = 0;
 };

@@ -128,6 +128,7 @@ public:
         euler_.setPointMasses(masses);
         stepFactorIsCurrent_ = false;
     }
+    void setFollowerLoad(fem::FollowerLoad load) override { euler_.setFollowerLoad(std::move(load)); }
     bool canReuseFactor() const override { return solver_.substeps.get() == 1 && solver_.newtonIterations.get() == 1; }
     void refactorAt(const Eigen::VectorXd& x) override {
         try {

@@ -83,6 +83,9 @@ public:
     // Point masses moving with points of the body (fem::PointMass: a hanging ball's inertia along
     // its string), from the next step on.
     virtual void setPointMasses(const std::vector<fem::PointMass>& masses) = 0;
+    // A load that follows the body within the steps (fem::FollowerLoad: a cavity's pressure), from
+    // the next step or factorization on (replacing an earlier one; empty: none).
+    virtual void setFollowerLoad(fem::FollowerLoad load) = 0;
     // Factor reuse (ConstraintSolver refactorEvery > 1), when the sample is one linearized
     // implicit step (canReuseFactor): refactorAt(x) factors the operator at x; stepWithHeldFactor
     // takes that step with the factor held (of the last refactorAt, possibly samples ago), after

@@ -7,6 +7,7 @@
 #include "constraint/SurfacePressureConstraint.h"
 #include "softbody/MechanicalObject.h"
 #include "solver/Simulation.h"
+#include "solver/SoftBodySolver.h"
 
 #include <gtest/gtest.h>
 
@@ -48,10 +49,11 @@ double icosahedronVolume(double r) {
 // The cable beam (CableBeam.h) with a cavity of radius 3 mm at (50, 5, 5) (`attributes` of its
 // SurfacePressureConstraint, `triangles` replaceable) and, optionally, the north cable.
 std::string cavityBeam(const std::string& method, const std::string& attributes, bool withCable = false,
-                       const std::string& triangles = icosahedron(fem::Vec3(50, 5, 5), 3).triangles) {
+                       const std::string& triangles = icosahedron(fem::Vec3(50, 5, 5), 3).triangles,
+                       const std::string& solver = "<StaticSolver/>") {
     std::vector<BeamCable> cables;
     if (withCable) cables.push_back({"North", "north", "50 5 9  99 5 9", "-10 5 9", R"(valueType="force" minForce="-1e9" value="0")"});
-    std::string xml = cableBeamScene(method, cables);
+    std::string xml = cableBeamScene(method, cables, solver);
     const std::string cavity = R"(        <Node name="Cavity">
             <MechanicalObject name="points" position=")" + icosahedron(fem::Vec3(50, 5, 5), 3).points + R"("/>
             <SurfacePressureConstraint name="cavity" triangles=")" + triangles + "\" " + attributes + R"(/>
@@ -220,6 +222,41 @@ TEST(SurfacePressure, NewtonConvergesQuadraticallyUnderPressure) {
             ++pairs;
         }
     EXPECT_GE(pairs, 2) << history;
+}
+
+// A dynamic step under a held pressure: the pressure follows the body within the step
+// (p dV/dx at x_{k+1}, not at x_k), so Newton's converged step solves backward Euler
+//   f_int(x_{k+1}) + p dV/dx(x_{k+1}) - M ((x_{k+1} - x_k)/h - v_k)/h = 0
+// (no gravity, no damping), checked by hand from the model, the mass and the cavity's row.
+TEST(SurfacePressure, DynamicStepIsBackwardEulerWithTheFollowingPressure) {
+    const double p = 20, h = 0.01;
+    const std::string xml = cavityBeam("large/energy", pressure(p), false, icosahedron(fem::Vec3(50, 5, 5), 3).triangles,
+                                       R"(<EulerImplicitSolver rayleighMass="0" rayleighStiffness="0" newtonIterations="20"/>)");
+    const Result first = run(xml, 1), second = run(xml, 2);
+    auto scene = Scene::loadText(xml, "cavity.xml");
+    const auto& solver = dynamic_cast<const ConstraintSolver&>(*scene->findComponent("Beam/constraints")).getSolver();
+    const auto& cavity = dynamic_cast<const Actuator&>(*scene->findComponent("Beam/Cavity/cavity"));
+    const fem::SoftBodyModel& model = solver.getModel();
+    const Eigen::VectorXd& x0 = model.restPositions;
+    const Eigen::VectorXd &x1 = first.x, &x2 = second.x;
+    ASSERT_DOUBLE_EQ(second.space.lambda[0], p);
+    const Eigen::VectorXd v1 = (x1 - x0) / h;  // backward Euler from rest (the correction too: v += dx / h)
+    auto residual = [&](const Eigen::VectorXd& pressureAt) {
+        Eigen::VectorXd R;
+        model.calcInternalForce(x2, R);
+        Eigen::MatrixXd H = Eigen::MatrixXd::Zero(1, x2.size());
+        cavity.addRow(pressureAt, H);
+        R += p * H.row(0).transpose() - model.lumpedMass.cwiseProduct((x2 - x1) / h - v1) / h;
+        model.zeroFixed(R);
+        return R.norm();
+    };
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(1, x2.size());
+    cavity.addRow(x2, H);
+    const double scale = p * H.norm();  // the pressure's nodal load, mN
+    EXPECT_LT(residual(x2), 1e-8 * scale);
+    // The pressure frozen at x_k would not solve it: the test sees which one the step took.
+    EXPECT_GT(residual(x1), 1e3 * residual(x2));
+    std::printf("residual with the pressure at x_k+1: %.3g mN, at x_k: %.3g mN (load %.3g mN)\n", residual(x2), residual(x1), scale);
 }
 
 TEST(SurfacePressure, LoadTimeErrors) {

@@ -3,6 +3,7 @@
 // single solve, the residual line search of a force field without a potential, the positive
 // tangent of the implicit step, its Newton iterations and its classic linearized step.
 #include "fem/BoxMesh.h"
+#include "fem/CavityVolume.h"
 #include "fem/Continuation.h"
 #include "fem/CorotationalTetrahedronFEM.h"
 #include "fem/HyperelasticTetrahedronFEM.h"
@@ -17,6 +18,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <memory>
 
 namespace soro::fem::test {
@@ -496,6 +498,133 @@ TEST(ImplicitEuler, OneIterationIsTheLinearizedStepBitForBit) {
     }
     EXPECT_EQ(euler.getPositiveTangentFactorizations(), 0);
     EXPECT_LT(beam.tipZ(x), -1.0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// A follower load in the implicit step: a pressure p on the beam's whole boundary surface S (as if
+// the beam were a balloon's wall), f(x) = p dV_S/dx (fem/CavityVolume.h), K_f = -p d2V_S/dx2.
+
+// A stiffer beam (kPa) for these: under pressures of a few kPa its A stays positive definite with
+// K_f in it (on the 150 kPa beam, an inflating 1 kPa already makes it indefinite in bending).
+constexpr double kStiffYoung = 3000;
+
+// The boundary faces of the tetrahedra (those of one tetrahedron only), their normals pointing out.
+std::vector<Triangle> boundaryTriangles(const TetMesh& mesh) {
+    std::map<std::array<int, 3>, std::pair<Triangle, int>> faces;
+    for (const Tet& t : mesh.tetrahedra)
+        for (int opposite = 0; opposite < 4; ++opposite) {
+            Triangle f;
+            for (int k = 0, j = 0; k < 4; ++k)
+                if (k != opposite) f[j++] = t[k];
+            const Vec3 n = (mesh.points[f[1]] - mesh.points[f[0]]).cross(mesh.points[f[2]] - mesh.points[f[0]]);
+            if (n.dot(mesh.points[t[opposite]] - mesh.points[f[0]]) > 0) std::swap(f[1], f[2]);
+            std::array<int, 3> key = f;
+            std::sort(key.begin(), key.end());
+            auto& entry = faces[key];
+            entry.first = f;
+            ++entry.second;
+        }
+    std::vector<Triangle> boundary;
+    for (const auto& [key, face] : faces)
+        if (face.second == 1) boundary.push_back(face.first);
+    return boundary;
+}
+
+// The pressure p on S as a follower load; withStiffness = false leaves K_f out of the tangent.
+FollowerLoad pressureOn(const std::vector<Triangle>& surface, double p, bool withStiffness) {
+    FollowerLoad load;
+    load.addForce = [surface, p](const Eigen::VectorXd& x, Eigen::VectorXd& f) { f += p * calcCavityVolumeGradient(surface, x); };
+    if (withStiffness)
+        load.forEachStiffnessBlock = [surface, p](const Eigen::VectorXd& x, const std::function<void(int, int, const Mat3&)>& add) {
+            forEachCavityVolumeHessianBlock(surface, x, [&](int a, int b, const Mat3& B) { add(a, b, -p * B); });
+        };
+    load.calcPotential = [surface, p](const Eigen::VectorXd& x) { return -p * calcCavityVolume(surface, x); };
+    return load;
+}
+
+// The step's residual with the follower, by hand (no damping): R = f_int(x) + p dV/dx(x) - M (u/h - v_n)/h.
+Eigen::VectorXd followerStepResidual(const Beam& beam, const std::vector<Triangle>& surface, double p, const Eigen::VectorXd& xn,
+                                     const Eigen::VectorXd& vn, const Eigen::VectorXd& x, double h) {
+    Eigen::VectorXd R;
+    beam.model.calcInternalForce(x, R);
+    R += p * calcCavityVolumeGradient(surface, x) - beam.model.lumpedMass.cwiseProduct((x - xn) / (h * h) - vn / h);
+    beam.model.zeroFixed(R);
+    return R;
+}
+
+// From rest under a sudden pressure, one step of a linear material (K constant, so the follower is
+// the only nonlinearity). Against the converged backward-Euler step (Newton, its residual checked
+// by hand), the linearized step with K_f in A errs by the pressure's second-order term, O(p dx^2) =
+// O(p^3); without K_f by the first-order one, O(p dx) = O(p^2). Measured by the order over p -> p/4.
+TEST(ImplicitEuler, FollowerPressureStiffnessMakesTheLinearizedStepSecondOrder) {
+    Beam beam([](const Eigen::VectorXd& rest, const std::vector<Tet>& tets) -> std::unique_ptr<ForceField> {
+        return std::make_unique<LinearTetrahedronFEM>(rest, tets, kStiffYoung, kPoisson);
+    });
+    const std::vector<Triangle> surface = boundaryTriangles(beam.mesh);
+    ASSERT_TRUE(checkClosedSurface(surface).closed);
+    ASSERT_GT(calcCavityVolume(surface, beam.rest), 0.99 * kLength * kSide * kSide);  // outward
+    const double h = 0.05;
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(beam.rest.size());
+    auto stepWith = [&](double p, bool withStiffness, int iterations) {
+        ImplicitEulerSettings settings;
+        settings.newtonIterations = iterations;
+        settings.residualTolerance = 1e-13;
+        ImplicitEuler euler(beam.model, settings);
+        euler.setFollowerLoad(pressureOn(surface, p, withStiffness));
+        Eigen::VectorXd x = beam.rest, v = zero;
+        euler.step(x, v, zero, h);
+        EXPECT_EQ(euler.getPositiveTangentFactorizations(), 0);
+        return x;
+    };
+    double errorWith[2], errorWithout[2];
+    const double pressures[2] = {1.0, 0.25};  // kPa  // kPa (E = 150 kPa)
+    for (int k = 0; k < 2; ++k) {
+        const double p = pressures[k];
+        const Eigen::VectorXd reference = stepWith(p, true, 30);
+        const double motion = (reference - beam.rest).lpNorm<Eigen::Infinity>();
+        EXPECT_LT(followerStepResidual(beam, surface, p, beam.rest, zero, reference, h).norm(), 1e-9 * p * kSide * kSide);
+        errorWith[k] = (stepWith(p, true, 1) - reference).lpNorm<Eigen::Infinity>() / motion;
+        errorWithout[k] = (stepWith(p, false, 1) - reference).lpNorm<Eigen::Infinity>() / motion;
+        std::printf("p %g kPa: motion %.4g mm, relative error of the linearized step with K_f %.3g, without %.3g\n", p, motion,
+                    errorWith[k], errorWithout[k]);
+    }
+    // Relative errors: with K_f O(p^2), without O(p).
+    const double orderWith = std::log(errorWith[0] / errorWith[1]) / std::log(4.0);
+    const double orderWithout = std::log(errorWithout[0] / errorWithout[1]) / std::log(4.0);
+    EXPECT_NEAR(orderWith, 2.0, 0.15);
+    EXPECT_NEAR(orderWithout, 1.0, 0.15);
+    EXPECT_LT(errorWith[0], 0.1 * errorWithout[0]);
+}
+
+// Newton on the step under the follower pressure: quadratic with K_f in the tangent (the ratio of
+// successive residuals falls like the residual), linear without it (the ratio stays).
+TEST(ImplicitEuler, NewtonUnderAFollowerPressureConvergesQuadratically) {
+    Beam beam([](const Eigen::VectorXd& rest, const std::vector<Tet>& tets) -> std::unique_ptr<ForceField> {
+        return std::make_unique<HyperelasticTetrahedronFEM>(rest, tets, HyperelasticTetrahedronFEM::Material::NeoHookean, kStiffYoung, kPoisson);
+    });
+    const std::vector<Triangle> surface = boundaryTriangles(beam.mesh);
+    const double h = 0.05, p = 4.0;
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(beam.rest.size());
+    for (bool withStiffness : {true, false}) {
+        SCOPED_TRACE(withStiffness ? "with K_f" : "without K_f");
+        std::vector<double> residuals;
+        for (int iterations = 1; iterations <= 3; ++iterations) {
+            ImplicitEulerSettings settings;
+            settings.newtonIterations = iterations;
+            settings.residualTolerance = 1e-16;
+            ImplicitEuler euler(beam.model, settings);
+            euler.setFollowerLoad(pressureOn(surface, p, withStiffness));
+            Eigen::VectorXd x = beam.rest, v = zero;
+            euler.step(x, v, zero, h);
+            EXPECT_EQ(euler.getPositiveTangentFactorizations(), 0);
+            residuals.push_back(followerStepResidual(beam, surface, p, beam.rest, zero, x, h).norm());
+        }
+        const double rate1 = residuals[1] / residuals[0], rate2 = residuals[2] / residuals[1];
+        std::printf("%s: residuals %.3g %.3g %.3g mN\n", withStiffness ? "with K_f" : "without K_f", residuals[0], residuals[1], residuals[2]);
+        if (withStiffness) EXPECT_LT(rate2, 0.1 * rate1);
+        else EXPECT_GT(rate2, 0.3 * rate1);
+        EXPECT_LT(rate1, 1.0);
+    }
 }
 
 }  // namespace
