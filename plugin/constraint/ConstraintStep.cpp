@@ -112,10 +112,11 @@ void ConstraintStep::calcGeometricStiffness(const Eigen::VectorXd& x, const Eige
 
 void ConstraintStep::addSparseStiffness(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda, fem::SparseAssembler& K) const {
     const auto& actuators = component_.getActuators();
+    sparseStiffnessSlots_.restart();
     for (size_t i = 0; i < actuators.size(); ++i)
         if (actuators[i]->hasSparseStiffness())
             actuators[i]->forEachStiffnessBlock(x, lambda[static_cast<Eigen::Index>(i)],
-                                                [&](int a, int b, const Eigen::Matrix3d& B) { K.addNodeBlock(a, b, B); });
+                                                [&](int a, int b, const Eigen::Matrix3d& B) { sparseStiffnessSlots_.add(K, a, b, B); });
 }
 
 Eigen::VectorXd ConstraintStep::setUpDynamicStep(DynamicStepper& stepper, const Eigen::VectorXd& x, const Eigen::VectorXd& lambda) const {

@@ -106,6 +106,7 @@ private:
     Eigen::VectorXd externalLoad_;  // setExternalLoad (3n, mN); empty: none
     bool hasSparseStiffness_ = false;       // an actuator with a sparse stiffness (a cavity)
     Eigen::VectorXd sparseX_, sparseLambda_;  // where the last factor took it in (empty: not in it)
+    mutable fem::NodeBlockCache sparseStiffnessSlots_;  // addSparseStiffness's slots (a workspace)
 };
 
 }  // namespace soro

@@ -97,8 +97,10 @@ void ImplicitEuler::factorSystem(const Eigen::VectorXd& x, double h, double stif
     try {
         addMassAndDamping(h, stiffnessFactor);
         // K_f(x) on one triangle of the pattern (addNodeBlock keeps a <= b; both orders are visited).
-        if (follower_.forEachStiffnessBlock)
-            follower_.forEachStiffnessBlock(x, [&](int a, int b, const Mat3& B) { A_.addNodeBlock(a, b, B, 1.0); });
+        if (follower_.forEachStiffnessBlock) {
+            followerSlots_.restart();
+            follower_.forEachStiffnessBlock(x, [&](int a, int b, const Mat3& B) { followerSlots_.add(A_, a, b, B); });
+        }
         try {
             solver_.factorize(A_);
         } catch (const NotPositiveDefiniteError&) {

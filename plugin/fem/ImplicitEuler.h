@@ -130,6 +130,7 @@ private:
     Eigen::VectorXd factoredAt_, forceAtFactor_;  // x of the last factorAt and f_int(x) there
     std::vector<PointMass> pointMasses_;
     FollowerLoad follower_;
+    NodeBlockCache followerSlots_;  // where K_f's blocks go in A_
     std::unique_ptr<SparseAssembler> startStiffness_;  // K(x_n) of the Newton step (its damping)
     int positiveTangentFactorizations_ = 0;
 };

@@ -215,8 +215,10 @@ void SparseAssembler::addCouplingMatrix(int coupling, const Mat6& Kc) {
     scatter<2>(&pattern_->couplingSlots[static_cast<std::size_t>(coupling) * kCouplingSlots], Kc, values_.data());
 }
 
-void SparseAssembler::addNodeBlock(int u, int v, const Mat3& B, double s) {
-    if (u > v) return;
+SparseAssembler::BlockSlots SparseAssembler::findNodeBlockSlots(int u, int v) const {
+    BlockSlots slots;
+    slots.fill(-1);
+    if (u > v) return slots;
     for (int j = 0; j < 3; ++j)
         for (int i = 0; i < (u == v ? j + 1 : 3); ++i) {
             const int r = 3 * u + i, c = 3 * v + j;
@@ -224,8 +226,29 @@ void SparseAssembler::addNodeBlock(int u, int v, const Mat3& B, double s) {
             const int slot = pattern_->findSlot(r, c);
             if (slot < 0)
                 throw std::invalid_argument("SparseAssembler: entry (" + std::to_string(r) + ", " + std::to_string(c) + ") is not in the pattern");
-            values_[slot] += s * B(i, j);
+            slots[3 * j + i] = slot;
         }
+    return slots;
+}
+
+void SparseAssembler::addNodeBlockAt(const BlockSlots& slots, const Mat3& B, double s) {
+    for (int k = 0; k < 9; ++k)
+        if (slots[k] >= 0) values_[slots[k]] += s * B(k % 3, k / 3);
+}
+
+void SparseAssembler::addNodeBlock(int u, int v, const Mat3& B, double s) {
+    if (u > v) return;
+    addNodeBlockAt(findNodeBlockSlots(u, v), B, s);
+}
+
+void NodeBlockCache::add(SparseAssembler& K, int u, int v, const Mat3& B, double s) {
+    if (next_ == 0 && pattern_ != K.getPatternHandle()) {
+        entries_.clear();
+        pattern_ = K.getPatternHandle();
+    }
+    if (next_ < entries_.size() && (entries_[next_].u != u || entries_[next_].v != v)) entries_.resize(next_);  // the sequence changed here
+    if (next_ == entries_.size()) entries_.push_back({u, v, K.findNodeBlockSlots(u, v)});
+    K.addNodeBlockAt(entries_[next_++].slots, B, s);
 }
 
 void SparseAssembler::addDiagonal(const Eigen::Ref<const Eigen::VectorXd>& d, double s) {

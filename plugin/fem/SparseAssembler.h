@@ -29,6 +29,7 @@
 #include "fem/ForceField.h"
 
 #include <Eigen/SparseCore>
+#include <array>
 #include <memory>
 
 namespace soro::fem {
@@ -74,6 +75,12 @@ public:
     // (the tetrahedra's or a coupling's): throws std::invalid_argument otherwise. Searched, for
     // sparse terms of few entries (a cavity's pressure stiffness).
     void addNodeBlock(int u, int v, const Mat3& B, double s = 1.0);
+    // The slots addNodeBlock(u, v, ...) adds B(i, j) into, column-major (-1 where it skips the
+    // entry), and the addition into such slots: a sequence of blocks repeated at every assembly
+    // (NodeBlockCache) searches them once. Throws as addNodeBlock.
+    using BlockSlots = std::array<int, 9>;
+    BlockSlots findNodeBlockSlots(int u, int v) const;
+    void addNodeBlockAt(const BlockSlots& slots, const Mat3& B, double s = 1.0);
     // A(i,i) += s * d(i) on every free DOF; d has size 3n (e.g. lumped mass, per DOF).
     void addDiagonal(const Eigen::Ref<const Eigen::VectorXd>& d, double s = 1.0);
     // A(i,i) += s on every free DOF.
@@ -106,6 +113,26 @@ private:
     int cursor_ = 0;
     int lookedUpElements_ = 0;
     int searchedElements_ = 0;
+};
+
+// Node blocks added in the same sequence at every assembly (a cavity's pressure stiffness: the
+// same (u, v) in the same order, only B changes): add(K, u, v, B) does K.addNodeBlock(u, v, B),
+// with the slots searched at the first pass and reused from the next restart() on. A block that
+// is not the one recorded at its place in the sequence (another (u, v), another pattern) is
+// searched again and recorded, so a changed sequence stays correct. A per-run workspace.
+class NodeBlockCache {
+public:
+    void restart() { next_ = 0; }
+    void add(SparseAssembler& K, int u, int v, const Mat3& B, double s = 1.0);
+
+private:
+    struct Entry {
+        int u, v;
+        SparseAssembler::BlockSlots slots;
+    };
+    std::vector<Entry> entries_;
+    size_t next_ = 0;
+    std::shared_ptr<const void> pattern_;
 };
 
 }  // namespace soro::fem

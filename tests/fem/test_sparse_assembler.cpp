@@ -178,6 +178,50 @@ TEST(SparseAssembler, CouplingBlocks) {
     EXPECT_LT(maxAbsDiff(fullMatrix(A).toDense(), expected), 1e-12);
 }
 
+// NodeBlockCache against addNodeBlock, block by block into a dense copy: the same sequence over
+// several passes with new values, a sequence that changes in the middle, another pattern, a fixed
+// DOF, blocks below the diagonal (skipped) and on it (upper triangle).
+TEST(SparseAssembler, NodeBlockCacheAddsAsAddNodeBlock) {
+    BoxCase box;
+    const auto& tets = box.mesh.tetrahedra;
+    const int n = box.nodes();
+    const int last = n - 1;
+    SparseAssembler searched(n, tets, {4}, {NodePair{0, last}}), cached(searched);
+    std::vector<std::pair<int, int>> sequence;
+    for (const Tet& t : tets)
+        for (int a = 0; a < 4; ++a)
+            for (int b = 0; b < 4; ++b) sequence.emplace_back(t[a], t[b]);
+    sequence.emplace_back(0, last);
+    sequence.emplace_back(last, 0);
+    NodeBlockCache cache;
+    std::srand(12);
+    for (int pass = 0; pass < 4; ++pass) {
+        if (pass == 2) sequence[sequence.size() / 2] = {last, last};  // the sequence changes
+        searched.setZero();
+        cached.setZero();
+        cache.restart();
+        for (const auto& [u, v] : sequence) {
+            const Mat3 B = Mat3::Random();
+            searched.addNodeBlock(u, v, B, 0.5);
+            cache.add(cached, u, v, B, 0.5);
+        }
+        EXPECT_EQ(maxAbsDiff(fullMatrix(searched).toDense(), fullMatrix(cached).toDense()), 0.0) << "pass " << pass;
+    }
+    // Another pattern: searched again.
+    SparseAssembler other(n, tets, {}, {NodePair{0, last}});
+    SparseAssembler otherSearched(other);
+    cache.restart();
+    for (const auto& [u, v] : sequence) {
+        cache.add(other, u, v, Mat3::Identity());
+        otherSearched.addNodeBlock(u, v, Mat3::Identity());
+    }
+    EXPECT_EQ(maxAbsDiff(fullMatrix(otherSearched).toDense(), fullMatrix(other).toDense()), 0.0);
+    // A block outside the pattern (nodes 0 and last share no element) throws as addNodeBlock does.
+    SparseAssembler plain(n, tets);
+    cache.restart();
+    EXPECT_THROW(cache.add(plain, 0, last, Mat3::Identity()), std::invalid_argument);
+}
+
 TEST(SparseAssembler, InvalidInputThrows) {
     BoxCase box;
     const auto& tets = box.mesh.tetrahedra;
