@@ -373,6 +373,27 @@ const std::vector<Entry>& catalogue() {
                                    "(99 5 30) is 20 mm from the mesh (maxDistance 5 mm)",
                                    R"(<MechanicalObject name="points" position=")" + points + R"("/>)"));
         }
+        // Cavities: a tetrahedral chamber in the cable beam's North node.
+        {
+            const std::string points = "50 4 4  52 4 4  50 6 4  50 4 7";
+            const std::string shownPoints = R"(<MechanicalObject name="points" position=")" + points + R"("/>)";
+            const std::string open = R"(<SurfacePressureConstraint name="cavity" triangles="0 2 1  0 1 3  0 3 2" value="1"/>)";
+            Entry e = cableEntry("OpenCavitySurface", open, points, "triangles=",
+                                 "SurfacePressureConstraint 'cavity': attribute 'triangles': the cavity's surface is not a closed, "
+                                 "consistently oriented surface: 3 open edges used by one triangle only (1-3, 2-1, 3-2) (if it is "
+                                 "open on purpose, e.g. cut by symmetry planes through the origin, give allowOpen=\"true\")",
+                                 open);
+            e.shown.push_back(shownPoints);
+            c.push_back(e);
+            const std::string inward =
+                R"(<SurfacePressureConstraint name="cavity" triangles="0 1 2  0 3 1  0 2 3  1 3 2" value="1"/>)";
+            e = cableEntry("CavityNormalsIntoTheAir", inward, points, "triangles=",
+                           "SurfacePressureConstraint 'cavity': attribute 'triangles': the cavity's volume at rest is -2 mm3: its "
+                           "triangles' normals point into the air (soro's convention is out of the air): give flipNormal=\"true\"",
+                           inward);
+            e.shown.push_back(shownPoints);
+            c.push_back(e);
+        }
         // Plugins
         c.push_back(pluginEntry("PluginBuiltAgainstAnotherVersion", 1,
                                 "'libwidgets.so' was built against soro-0.0, but this is " SORO_PLUGIN_ABI " (rebuild the plugin)"));
@@ -569,6 +590,8 @@ TEST(ErrorCatalogue, FixedConstraintIndexOutOfRange) { expectEntry("FixedConstra
 TEST(ErrorCatalogue, CableIndexOutOfRange) { expectEntry("CableIndexOutOfRange"); }
 TEST(ErrorCatalogue, ContradictoryCableLimits) { expectEntry("ContradictoryCableLimits"); }
 TEST(ErrorCatalogue, CablePointFarFromTheMesh) { expectEntry("CablePointFarFromTheMesh"); }
+TEST(ErrorCatalogue, OpenCavitySurface) { expectEntry("OpenCavitySurface"); }
+TEST(ErrorCatalogue, CavityNormalsIntoTheAir) { expectEntry("CavityNormalsIntoTheAir"); }
 TEST(ErrorCatalogue, PluginBuiltAgainstAnotherVersion) { expectEntry("PluginBuiltAgainstAnotherVersion"); }
 TEST(ErrorCatalogue, PluginWithoutRegistrationFunction) { expectEntry("PluginWithoutRegistrationFunction"); }
 TEST(ErrorCatalogue, PluginRegistrationThrows) { expectEntry("PluginRegistrationThrows"); }
