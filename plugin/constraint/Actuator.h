@@ -23,6 +23,15 @@ using ActuatorCommand = fem::ActuatorCommand;
 
 class Actuator : public Component {
 public:
+    // The units of lambda, delta_a and the measured quantity (length or volume), for outputs and
+    // messages: {"mN", "mm", "mm"} for a cable, {"kPa", "mm3", "mm3"} for a cavity.
+    struct Units {
+        const char* force;
+        const char* displacement;
+        const char* measure;
+    };
+    virtual Units getUnits() const = 0;
+
     const ConstraintPoints& getPoints() const { return points_; }
     // The points of its point set it acts on (indices into getPoints()).
     const std::vector<int>& getSelectedPoints() const { return selected_; }

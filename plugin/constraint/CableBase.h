@@ -34,6 +34,7 @@ public:
                                   Check().nonNegative()};
 
     void init(Scene& scene) override;
+    Units getUnits() const override { return {"mN", "mm", "mm"}; }
     double getRestLength() const { return restLength_; }  // L0, mm
     // calcLength, calcPointRow and calcGeometricStiffness throw std::runtime_error "CableConstraint
     // 'north': zero-length cable segment: points 0 and 1 of MechanicalObject 'points' coincide (at

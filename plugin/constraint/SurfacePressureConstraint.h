@@ -52,6 +52,7 @@ public:
     Attr<double> volume{this, "volume", 0.0, "mm3", "The cavity's volume at rest V0", Check().output()};
 
     void init(Scene& scene) override;
+    Units getUnits() const override { return {"kPa", "mm3", "mm3"}; }
     double getRestVolume() const { return restVolume_; }
     // V(x) and V(x) - V0 for body positions x (3n).
     double calcMeasure(const Eigen::VectorXd& x) const override;

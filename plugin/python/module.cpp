@@ -133,16 +133,19 @@ public:
         simulation_.setState(state);
     }
 
-    // The command of the cable at path for the next runs (until changed): a displacement target
-    // (shortening, mm) or a force (tension, mN), as the cable's value/valueType attributes would.
+    // The command of the actuator at path for the next runs (until changed): a displacement target
+    // (a cable's shortening, mm; a cavity's volume growth, mm3) or a force (tension, mN; pressure,
+    // kPa), as its value/valueType attributes would.
     void setCommand(const std::string& path, std::optional<double> displacement, std::optional<double> force) {
         const soro::Actuator* cable = &findComponentAs<soro::Actuator>(scene_, path, "CableConstraint, CableActuator or SurfacePressureConstraint");
+        const soro::Actuator::Units units = cable->getUnits();
         if (displacement.has_value() == force.has_value())
-            throw py::value_error("set_command: give displacement (mm) or force (mN) for " + cable->describe() + ", exactly one");
+            throw py::value_error("set_command: give displacement (" + std::string(units.displacement) + ") or force (" + units.force + ") for " +
+                                  cable->describe() + ", exactly one");
         const double value = displacement ? *displacement : *force;
         if (!std::isfinite(value))
             throw py::value_error("set_command: the " + std::string(displacement ? "displacement" : "force") + " for " + cable->describe() +
-                                  " is not finite (" + soro::formatValue(value) + ")");
+                                  " is not finite (" + soro::formatValue(value) + " " + (displacement ? units.displacement : units.force) + ")");
         findSolverOf(*cable);  // a cable driven by no ConstraintSolver: an error now, not at the run
         soro::ActuatorCommand command;
         command.kind = displacement ? soro::ActuatorCommand::Kind::Displacement : soro::ActuatorCommand::Kind::Force;

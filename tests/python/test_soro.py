@@ -155,7 +155,7 @@ def test_set_command_is_the_cables_own_value(tmp_path):
     sim.run(samples=4, output=str(tmp_path / "scene"))
     assert (tmp_path / "scene" / "constraints.jsonl").read_bytes() != (tmp_path / "python" / "constraints.jsonl").read_bytes()
     # Bad commands: named errors, and nothing is set.
-    with pytest.raises(ValueError, match=r"the displacement for CableConstraint 'north' is not finite \(nan\)"):
+    with pytest.raises(ValueError, match=r"the displacement for CableConstraint 'north' is not finite \(nan mm\)"):
         sim.set_command("Diamond/North/north", displacement=float("nan"))
     with pytest.raises(ValueError, match="exactly one"):
         sim.set_command("Diamond/North/north", displacement=1.0, force=2.0)
@@ -163,6 +163,42 @@ def test_set_command_is_the_cables_own_value(tmp_path):
         sim.set_command("Diamond/fem", force=1.0)
     with pytest.raises(KeyError):
         sim.set_command("Diamond/North/nope", force=1.0)
+
+
+# A cantilever with a tetrahedral chamber (normals out of the air) under a pressure.
+CAVITY_BEAM = """<Node name="root" gravity="0 0 0" dt="0.01">
+    <Node name="Beam">
+        <GridMesh name="grid" max="100 10 10" n="10 2 2"/>
+        <MechanicalObject name="dofs" src="@grid"/>
+        <TetrahedronFEMForceField name="fem" method="large" youngModulus="150" poissonRatio="0.45"/>
+        <BoxROI name="clamp" box="-1 -1 -1 0.001 11 11"/>
+        <FixedConstraint indices="@clamp.indices"/>
+        <StaticSolver/>
+        <ConstraintSolver name="constraints"/>
+        <Node name="Cavity">
+            <MechanicalObject name="points" position="50 4 4  52 4 4  50 6 4  50 4 7"/>
+            <SurfacePressureConstraint name="cavity" triangles="0 2 1  0 1 3  0 3 2  1 2 3" value="0"/>
+            <BarycentricMapping/>
+        </Node>
+    </Node>
+</Node>
+"""
+
+
+def test_set_command_drives_a_cavity_in_its_units(tmp_path):
+    # A pressure set from Python is the cavity's lambda (kPa); the messages give the cavity's units.
+    path = tmp_path / "cavity.xml"
+    path.write_text(CAVITY_BEAM)
+    sim = soro.Simulation(soro.load(str(path)))
+    sim.set_command("Beam/Cavity/cavity", force=2.0)
+    sim.run(samples=1, output=str(tmp_path / "out"))
+    c = sim.constraint_space("Beam/constraints")
+    assert c["lambda"][0] == 2.0
+    assert c["delta_a"][0] > 0  # the chamber grew
+    with pytest.raises(ValueError, match=r"give displacement \(mm3\) or force \(kPa\) for SurfacePressureConstraint 'cavity'"):
+        sim.set_command("Beam/Cavity/cavity", displacement=1.0, force=2.0)
+    with pytest.raises(ValueError, match=r"the force for SurfacePressureConstraint 'cavity' is not finite \(inf kPa\)"):
+        sim.set_command("Beam/Cavity/cavity", force=float("inf"))
 
 
 def test_a_run_from_a_state_set_from_python_continues_the_motion(beam, tmp_path):
