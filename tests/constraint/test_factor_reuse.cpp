@@ -106,6 +106,36 @@ TEST(FactorReuse, HeldComplianceIsExactWhereTheFactorIsFresh) {
     }
 }
 
+TEST(FactorReuse, CavityPressureStiffnessIsInTheHeldAndTheCheckingFactor) {
+    // A cavity under pressure with a cable: its stiffness -p d2V/dx2 is in A (fem::FollowerLoad)
+    // both in the held factor and in the checking one (checkCompliance), so W from the held factor
+    // equals the exact W to round-off where the factor is fresh (were it in one only, they would
+    // differ by the stiffness's share of A).
+    const std::string cavity = R"(        <Node name="Cavity">
+            <MechanicalObject name="points" position="50 4 4  52 4 4  50 6 4  50 4 7"/>
+            <SurfacePressureConstraint name="cavity" triangles="0 2 1  0 1 3  0 3 2  1 2 3" valueType="pressure" value="20"/>
+            <BarycentricMapping/>
+        </Node>
+)";
+    auto withCavity = [&](const std::string& attributes) {
+        std::string xml = fallingBeam({kTwoCables[0]}, attributes);
+        return xml.insert(xml.find("        <Node name=\"Tip\">"), cavity);
+    };
+    const Recorded held = run(withCavity("refactorEvery=\"4\" checkCompliance=\"true\""), 16);
+    int fresh = 0;
+    for (const SampleRecord& s : held.samples) {
+        if (s.index == 0) continue;
+        ASSERT_EQ(s.Wea.cols(), 2);
+        if (s.refactored || s.index == 1) {
+            ++fresh;
+            EXPECT_LE(s.complianceError, 1e-12) << "sample " << s.index;
+        }
+    }
+    EXPECT_GE(fresh, 4);
+    // The pressure grew the chamber on the held factor too.
+    EXPECT_GT(held.samples.back().Wea.col(1).norm(), 0);
+}
+
 TEST(FactorReuse, BothHeldCompliancesGiveTheSameMotion) {
     // The point compliance (C = J A^-1 J^T made at each factorization) and the per-sample solve
     // A^-1 H_a^T with the same held factor are two computations of the same W and Y.
