@@ -430,7 +430,10 @@ Scene::~Scene() {
 }
 
 void Scene::requireInitialized(Component& component) {
-    if (!initializer_) throw std::logic_error("Scene::requireInitialized called after the scene was built");
+    // Once the scene is built every component is initialised (a look-up made afterwards, e.g. the
+    // viewer's recording finding the force fields of the soft bodies, has nothing to wait for).
+    if (!initializer_ && system_) return;
+    if (!initializer_) throw std::logic_error("Scene::requireInitialized called outside the building of the scene");
     initializer_(component);
 }
 

@@ -136,6 +136,8 @@ void Simulation::begin(const RunOptions& options) {
             taskOwners_.emplace_back(c, task.get());
             tasks_.push_back(std::move(task));
         }
+    if (options_.extraTasks)
+        for (auto& task : options_.extraTasks(*context_)) tasks_.push_back(std::move(task));
     std::stable_sort(tasks_.begin(), tasks_.end(),
                      [](const auto& a, const auto& b) { return a->getPhase() < b->getPhase(); });
 

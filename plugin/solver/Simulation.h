@@ -30,6 +30,7 @@
 #include <atomic>
 #include <chrono>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 
@@ -56,6 +57,9 @@ struct RunOptions {
     // On a failure, write the last good state (SampleTask::writeLastGoodState, or the fallback
     // files) into outputDirectory; false: only close the outputs (e.g. a sweep's scratch runs).
     bool writeLastGoodState = true;
+    // Tasks of the run that belong to no component (e.g. the viewer's recorder, view/Recorder.h),
+    // made after the components' tasks and run with them in phase order.
+    std::function<std::vector<std::unique_ptr<SampleTask>>(const RunContext& context)> extraTasks;
 };
 
 struct RunSummary {
