@@ -7,6 +7,7 @@
 #   io/         outputs (WriteState, exporters)
 #   mesh/       mesh readers (Gmsh, VTK legacy, VTK XML, surface meshes via assimp)  [numerics]
 #   fem/        tetrahedral force fields and the CHOLMOD sparse solver                 [numerics]
+#   view/       the browser viewer: the run's recording and the self-contained HTML page
 #   app/        the `soro` command
 #   python/     the `soro` Python package (pybind11)
 include(GNUInstallDirs)
@@ -44,7 +45,7 @@ target_precompile_headers(soro PRIVATE core/Simbody.h <Eigen/Core> <Eigen/Sparse
 
 configure_file(core/Version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/core/Version.h @ONLY)
 
-foreach(layer core multibody softbody solver constraint control sweep io mesh fem)
+foreach(layer core multibody softbody solver constraint control sweep io view mesh fem)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()
