@@ -5,6 +5,8 @@
 #include "control/ObserverController.h"
 #include "io/WriteState.h"
 #include "solver/Simulation.h"
+#include "view/Page.h"
+#include "view/Recording.h"
 
 #include <algorithm>
 #include <atomic>
@@ -46,6 +48,7 @@ struct Outcome {
     double mu = 0, average = 0, trueAverage = 0, final = 0, max = 0, lastTwoSeconds = 0, paperAverage = 0;
     long saturated = 0, samples = 0;
     double wallSeconds = 0;
+    std::string viewer;  // the viewer page's line, or why there is none
 };
 
 const ConstraintSolver* findSolver(const Scene& scene, const std::string& path) {
@@ -91,8 +94,35 @@ Outcome runOne(const Experiment& experiment, const ExperimentOptions& options) {
             row.saturated = c.saturated;
             rows.push_back(std::move(row));
         };
+        // The viewer's recording, in the run's directory; its page beside the figures (at most
+        // about 1000 frames).
+        std::unique_ptr<ViewRecording> recording;
+        if (!options.viewerAssets.empty()) {
+            recording = std::make_unique<ViewRecording>(*scene);
+            run.extraTasks = [&](const RunContext& context) {
+                std::vector<std::unique_ptr<SampleTask>> tasks;
+                tasks.push_back(recording->makeTask(context));
+                return tasks;
+            };
+        }
         const RunSummary summary = simulation.run(run);
         out.wallSeconds = summary.wallSeconds;
+        if (recording) {
+            view::PageOptions page;
+            page.outputDirectory = run.outputDirectory;
+            page.pageFile = (std::filesystem::path(options.outputDirectory) / (out.name + ".html")).string();
+            page.assetsDirectory = options.viewerAssets;
+            page.stride = std::max(1L, static_cast<long>(std::ceil((static_cast<double>(summary.samples) + 1) / 1000.0)));
+            try {
+                const view::PageSummary written = view::writeViewerPage(page);
+                char line[512];
+                std::snprintf(line, sizeof line, "%s (%ld frames, %.1f MB)", written.pageFile.c_str(), written.frames,
+                              static_cast<double>(written.bytes) / 1e6);
+                out.viewer = line;
+            } catch (const std::exception& e) {
+                out.viewer = std::string("no viewer: ") + e.what();
+            }
+        }
         if (rows.empty()) throw std::runtime_error("no control sample recorded");
 
         // The CSV, one row per control sample.
@@ -222,8 +252,9 @@ int runPaperExperiments(const ExperimentOptions& options) {
             std::lock_guard<std::mutex> lock(printing);
             const Outcome& o = outcomes[i];
             if (o.error.empty())
-                std::fprintf(stderr, "soro: experiment %s: average error %.3f mm (paper %.2f), last 2 s %.3f mm, %ld saturated samples, %.0f s\n",
-                             o.name.c_str(), o.average, o.paperAverage, o.lastTwoSeconds, o.saturated, o.wallSeconds);
+                std::fprintf(stderr, "soro: experiment %s: average error %.3f mm (paper %.2f), last 2 s %.3f mm, %ld saturated samples, %.0f s%s%s\n",
+                             o.name.c_str(), o.average, o.paperAverage, o.lastTwoSeconds, o.saturated, o.wallSeconds,
+                             o.viewer.empty() ? "" : "; viewer ", o.viewer.c_str());
             else
                 std::fprintf(stderr, "soro: experiment %s failed: %s\n", o.name.c_str(), o.error.c_str());
         }
@@ -243,6 +274,8 @@ int runPaperExperiments(const ExperimentOptions& options) {
     }
     std::printf("Table I: %s and %s; per-experiment CSVs and figures in %s\n", (dir / "table1.csv").c_str(), (dir / "table1.md").c_str(),
                 dir.c_str());
+    for (const Outcome& o : outcomes)
+        if (!o.viewer.empty()) std::printf("Viewer of %s: %s\n", o.name.c_str(), o.viewer.c_str());
     return failed ? 1 : 0;
 }
 

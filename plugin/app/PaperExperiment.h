@@ -14,7 +14,10 @@
 //                figures and the open/closed ratios of the three pairs;
 //   fig3_positioning.png, fig4_positioning_disturbance.png, fig5_tracking.png: closed vs open
 //                loop error against time (matplotlib, plugin/app/plot_paper.py), when python3
-//                with matplotlib is there (otherwise a note; the CSVs and tables are written).
+//                with matplotlib is there (otherwise a note; the CSVs and tables are written);
+//   <name>.html  the browser viewer of the run (docs/viewer.md; recorded in <name>/view/): the
+//                plant and the observer, the cables, the goal and the measured trajectory; at most
+//                about 1000 frames (every N-th sample of the tracking runs).
 #include "core/Scene.h"
 
 #include <string>
@@ -29,6 +32,7 @@ struct ExperimentOptions {
     SceneOptions scene;                   // --set (applied to every scene), --plugin-path
     int jobs = 1;                         // experiments run at once (one thread and scene each)
     std::string plotScript;               // plot_paper.py; empty: no figures
+    std::string viewerAssets;             // the viewer's three.js and script; empty: no viewer pages
     bool quiet = false;
 };
 
