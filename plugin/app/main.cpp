@@ -6,6 +6,7 @@
 //   soro bench control SCENE [--duration T | --samples N] [--set PATH=VALUE ...]         (cost of the control law)
 //   soro sweep SWEEP [--jobs N] [--output DIR] [--resume] [--no-figures] [--quiet]   (design-variant sweeps; also under mpirun)
 //   soro experiment paper [--output DIR] [--only cpc,opc,...] [--jobs N] [--set PATH=VALUE ...]   (Table I, Figures 3-5)
+//   soro view OUTPUT_DIR [--stride N] [--page FILE]   (the browser viewer of a run recorded with soro run --view)
 // Exit codes: 0 success, 2 scene or usage error, 1 runtime failure.
 #include "PaperExperiment.h"
 #include "ProgressBar.h"
@@ -18,6 +19,8 @@
 #include "softbody/MechanicalObject.h"
 #include "solver/Simulation.h"
 #include "solver/SoftBodySolver.h"
+#include "view/Page.h"
+#include "view/Recording.h"
 
 #include <CLI/CLI.hpp>
 
@@ -90,8 +93,23 @@ bool runReportingErrors(soro::Simulation& simulation, const soro::RunOptions& op
     }
 }
 
+// soro view: the page of a recorded run; prints where it is, its frames and size.
+void printPage(const soro::view::PageSummary& page) {
+    std::printf("viewer: %s (%ld frames%s, t = %.6g to %.6g s, %.1f MB): open it in a browser\n", page.pageFile.c_str(), page.frames,
+                page.frames == page.recordedFrames ? "" : (" of " + std::to_string(page.recordedFrames)).c_str(), page.firstTime,
+                page.lastTime, static_cast<double>(page.bytes) / 1e6);
+}
+
+soro::view::PageOptions makePageOptions(const std::string& directory, long stride) {
+    soro::view::PageOptions options;
+    options.outputDirectory = directory;
+    options.stride = stride;
+    options.assetsDirectory = SORO_VIEWER_ASSETS_DIR;
+    return options;
+}
+
 int runCommand(const CommonOptions& common, std::optional<double> duration, std::optional<long> samples,
-               std::string output, bool quiet) {
+               std::string output, bool quiet, bool view, long viewStride) {
     std::unique_ptr<soro::Scene> scene = soro::Scene::loadFile(common.scene, makeSceneOptions(common));
     printNotes(*scene, quiet);
     if (output.empty()) output = (std::filesystem::path("soro-out") / scene->getName()).string();
@@ -109,9 +127,33 @@ int runCommand(const CommonOptions& common, std::optional<double> duration, std:
         options.progress = [&](const soro::SampleInfo& s, long last) { bar.update(s.index - first, last - first); };
     std::signal(SIGINT, requestStop);
     std::signal(SIGTERM, requestStop);
+    // --view: the viewer's recording (in OUTPUT/view/), then its page, also after a failure.
+    std::unique_ptr<soro::ViewRecording> recording;
+    if (view) {
+        recording = std::make_unique<soro::ViewRecording>(*scene);
+        options.extraTasks = [&](const soro::RunContext& context) {
+            std::vector<std::unique_ptr<soro::SampleTask>> tasks;
+            tasks.push_back(recording->makeTask(context));
+            return tasks;
+        };
+    }
+    auto writePage = [&] {
+        if (!view) return true;
+        try {
+            printPage(soro::view::writeViewerPage(makePageOptions(output, viewStride)));
+            return true;
+        } catch (const std::exception& e) {
+            std::cerr << "soro: error: viewer: " << e.what() << "\n";
+            return false;
+        }
+    };
 
     soro::RunSummary summary;
-    if (!runReportingErrors(simulation, options, summary, &bar)) return 1;
+    if (!runReportingErrors(simulation, options, summary, &bar)) {
+        writePage();
+        return 1;
+    }
+    if (!writePage()) return 1;
     if (!quiet) {
         std::printf("%s: %ld samples, %.6g s simulated, wall time %.3f s (%.3f ms per sample), outputs in %s\n",
                     scene->getName().c_str(), summary.samples, summary.simulatedTime, summary.wallSeconds,
@@ -287,6 +329,17 @@ int main(int argc, char** argv) {
     durationOption->excludes(samplesOption);
     run->add_option("--output", output, "Output directory (default soro-out/<scene name>)");
     run->add_flag("--quiet", quiet, "No progress bar and no summary");
+    bool view = false;
+    long viewStride = 1;
+    run->add_flag("--view", view, "Also record the run for the browser viewer and write OUTPUT/view.html (docs/viewer.md)");
+    run->add_option("--view-stride", viewStride, "With --view: keep every N-th frame on the page (default 1)")->check(CLI::PositiveNumber);
+
+    CLI::App* viewCommand = app.add_subcommand("view", "Write the browser viewer (one HTML file) of a run recorded with soro run --view");
+    std::string viewDirectory, viewPage;
+    long viewCommandStride = 1;
+    viewCommand->add_option("output_dir", viewDirectory, "The run's output directory (holding view/recording.json)")->required();
+    viewCommand->add_option("--stride", viewCommandStride, "Keep every N-th frame (and the last; default 1)")->check(CLI::PositiveNumber);
+    viewCommand->add_option("--page", viewPage, "The HTML file to write (default OUTPUT_DIR/view.html)");
 
     CLI::App* check = app.add_subcommand("check", "Load and validate a scene; print every diagnostic");
     addCommon(check);
@@ -323,6 +376,7 @@ int main(int argc, char** argv) {
     soro::app::ExperimentOptions experimentOptions;
     experimentOptions.scenesDirectory = SORO_SCENES_DIR;
     experimentOptions.plotScript = SORO_PLOT_PAPER_SCRIPT;
+    experimentOptions.viewerAssets = SORO_VIEWER_ASSETS_DIR;
     paper->add_option("--output", experimentOptions.outputDirectory, "Output directory (default soro-out/paper)");
     paper->add_option("--only", experimentOptions.only, "Experiments to run (default all): cpc opc cpcd opcd ctc otc")->delimiter(',');
     paper->add_option("--jobs", experimentOptions.jobs, "Experiments run at once, one thread each (default 1)")->check(CLI::PositiveNumber);
@@ -331,6 +385,7 @@ int main(int argc, char** argv) {
     paper->add_option("--set", experimentSets, "Override an attribute in every experiment, e.g. Plant/fem.youngModulus=126");
     paper->add_flag("--no-figures", [&](std::int64_t) { experimentOptions.plotScript.clear(); }, "Do not make the PNG figures");
     paper->add_flag("--quiet", experimentOptions.quiet, "No line per experiment");
+    paper->add_flag("--no-view", [&](std::int64_t) { experimentOptions.viewerAssets.clear(); }, "Do not record the runs nor write their viewer pages");
 
     CLI::App* sweep = app.add_subcommand("sweep", "Run a design-variant sweep (docs/sweeps.md); under mpirun the variants are spread over the ranks");
     soro::app::SweepCommandOptions sweepOptions;
@@ -354,7 +409,18 @@ int main(int argc, char** argv) {
         if (*run) {
             std::optional<double> d = *durationOption ? std::optional<double>(duration) : std::nullopt;
             std::optional<long> n = *samplesOption ? std::optional<long>(samples) : std::nullopt;
-            return runCommand(common, d, n, output, quiet);
+            return runCommand(common, d, n, output, quiet, view, viewStride);
+        }
+        if (*viewCommand) {
+            soro::view::PageOptions pageOptions = makePageOptions(viewDirectory, viewCommandStride);
+            pageOptions.pageFile = viewPage;
+            try {
+                printPage(soro::view::writeViewerPage(pageOptions));
+            } catch (const std::runtime_error& e) {
+                std::cerr << "soro: error: view: " << e.what() << "\n";
+                return 2;
+            }
+            return 0;
         }
         if (*check) {
             auto scene = soro::Scene::loadFile(common.scene, makeSceneOptions(common));
