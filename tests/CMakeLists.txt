@@ -37,7 +37,7 @@ function(soro_add_numerics_test name lib)
     PROPERTIES ENVIRONMENT "OPENBLAS_NUM_THREADS=1\\;OMP_THREAD_LIMIT=1")
 endfunction()
 
-foreach(area core multibody softbody constraint control sweep mesh fem examples validation io experiments errors robustness softrobots python)
+foreach(area core multibody softbody constraint control sweep mesh fem examples validation io view experiments errors robustness softrobots python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()
