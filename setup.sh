@@ -27,6 +27,7 @@ packages=(
   libqhull-dev openmpi-bin libopenmpi-dev
   python3-dev pybind11-dev python3-numpy python3-pytest
   clang libclang-rt-14-dev llvm
+  libjs-three chromium python3-pil
 )
 missing=()
 for p in "${packages[@]}"; do
