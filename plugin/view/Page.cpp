@@ -1,6 +1,7 @@
 #include "view/Page.h"
 
 #include <nlohmann/json.hpp>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cmath>
@@ -47,10 +48,36 @@ void appendBase64(std::string& out, const void* data, size_t size) {
     }
 }
 
-// A <script> holding base64 data, read by the page by its id.
-void appendDataScript(std::string& page, const std::string& id, const void* data, size_t size) {
-    page += "<script type=\"application/octet-stream\" id=\"" + id + "\">";
-    appendBase64(page, data, size);
+// A block of frames, `width` values of 4 bytes (float32) or 1 byte (uint8) per frame, encoded
+// for size (the page's parse time grows with it): each value XORed with the same value of the
+// previous frame (a still part of the robot gives zeros), the bytes regrouped by their rank in the
+// value (the sign and exponent bytes change least), then deflated (zlib). The page undoes the
+// three steps (viewer.js, decodeBlock). Lossless: the page's float32 are the recording's.
+std::string encodeBlock(const void* data, size_t frames, size_t width, size_t valueBytes) {
+    const auto* in = static_cast<const unsigned char*>(data);
+    const size_t rowBytes = width * valueBytes, total = frames * rowBytes;
+    std::vector<unsigned char> planes(total);
+    for (size_t k = 0; k < frames; ++k)
+        for (size_t i = 0; i < width; ++i)
+            for (size_t b = 0; b < valueBytes; ++b) {
+                const size_t at = k * rowBytes + i * valueBytes + b;
+                const unsigned char v = k ? static_cast<unsigned char>(in[at] ^ in[at - rowBytes]) : in[at];
+                planes[b * frames * width + k * width + i] = v;
+            }
+    uLongf size = compressBound(static_cast<uLong>(total));
+    std::string out(size, '\0');
+    if (compress2(reinterpret_cast<Bytef*>(out.data()), &size, planes.data(), static_cast<uLong>(total), 6) != Z_OK)
+        throw std::runtime_error("viewer page: deflate failed");
+    out.resize(size);
+    return out;
+}
+
+// A <script> holding an encoded block in base64, read by the page by its id.
+void appendDataScript(std::string& page, const std::string& id, const std::string& block, size_t frames, size_t width,
+                      size_t valueBytes) {
+    page += "<script type=\"application/octet-stream\" id=\"" + id + "\" data-frames=\"" + std::to_string(frames) +
+            "\" data-width=\"" + std::to_string(width) + "\" data-bytes=\"" + std::to_string(valueBytes) + "\">";
+    appendBase64(page, block.data(), block.size());
     page += "</script>\n";
 }
 
@@ -112,7 +139,7 @@ PageSummary writeViewerPage(const PageOptions& options) {
     std::uint64_t dataBytes = static_cast<std::uint64_t>(frames) * 4;
     for (const BodyLayout& b : bodies) dataBytes += static_cast<std::uint64_t>(frames) * (12 * b.nodes + b.nodes);
     dataBytes += static_cast<std::uint64_t>(frames) * 4 * restFloats;
-    dataBytes = dataBytes * 4 / 3;  // base64
+    dataBytes = dataBytes * 4 / 3;  // base64, before deflate: the page's largest size
     if (dataBytes > options.maxDataBytes) {
         const long fit = static_cast<long>(std::ceil(static_cast<double>(dataBytes) / static_cast<double>(options.maxDataBytes) *
                                                      static_cast<double>(options.stride)));
@@ -153,10 +180,13 @@ PageSummary writeViewerPage(const PageOptions& options) {
     std::string page;
     page += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>soro view: " +
             scriptSafe(description.value("scene", "run")) + "</title>\n<style>\n" + readFile(assets / "viewer.css", "viewer asset") +
-            "</style>\n</head>\n<body>\n<script>window.soroPageStart = performance.now();</script>\n";
-    appendDataScript(page, "soro-times", times.data(), 4 * times.size());
+            "</style>\n</head>\n<body>\n"
+            "<script>window.soroErrors = []; window.addEventListener('error', function (e) { window.soroErrors.push(e.message); });</script>\n";
+    const size_t n = static_cast<size_t>(frames);
+    appendDataScript(page, "soro-times", encodeBlock(times.data(), n, 1, 4), n, 1, 4);
     for (size_t b = 0; b < bodies.size(); ++b) {
-        appendDataScript(page, "soro-positions-" + std::to_string(b), positions[b].data(), 4 * positions[b].size());
+        appendDataScript(page, "soro-positions-" + std::to_string(b), encodeBlock(positions[b].data(), n, 3 * bodies[b].nodes, 4), n,
+                         3 * bodies[b].nodes, 4);
         // von Mises: 8 bits over [0, max].
         float top = 0;
         for (float s : stress[b])
@@ -167,9 +197,10 @@ PageSummary writeViewerPage(const PageOptions& options) {
                                ? static_cast<std::uint8_t>(std::lround(255.0 * std::clamp(stress[b][i] / top, 0.0f, 1.0f)))
                                : 0;
         stressMax.push_back(top);
-        appendDataScript(page, "soro-stress-" + std::to_string(b), quantised.data(), quantised.size());
+        appendDataScript(page, "soro-stress-" + std::to_string(b), encodeBlock(quantised.data(), n, bodies[b].nodes, 1), n,
+                         bodies[b].nodes, 1);
     }
-    appendDataScript(page, "soro-rest", rest.data(), 4 * rest.size());
+    appendDataScript(page, "soro-rest", encodeBlock(rest.data(), n, restFloats, 4), n, restFloats, 4);
     meta["stressMax"] = stressMax;
     page += "<script type=\"application/json\" id=\"soro-meta\">" + scriptSafe(meta.dump()) + "</script>\n";
     page += "<script>\n" + readFile(assets / "three.min.js", "three.js, from Debian's libjs-three") + "\n</script>\n";

@@ -7,7 +7,9 @@
 //   - per soft body the von Mises stress per surface node and frame, quantised to 8 bits over
 //     [0, the largest value of the run] (kPa; the colour bar has 256 levels);
 //   - the other channels of the frame (cables, effectors, goals, balls, rigid bodies), float32;
-// each base64-encoded, little-endian. `stride` keeps every stride-th frame (and the last one).
+// each little-endian, encoded frame to frame (XOR with the previous frame, bytes grouped by rank,
+// deflate: lossless; a still robot costs almost nothing) and base64. `stride` keeps every
+// stride-th frame (and the last one).
 #include <cstdint>
 #include <string>
 
@@ -17,8 +19,8 @@ struct PageOptions {
     std::string outputDirectory;  // the run's output directory, holding view/recording.json
     std::string pageFile;         // default <outputDirectory>/view.html
     long stride = 1;              // keep frames 0, stride, 2 stride, ... and the last
-    // A page whose recording data would be larger is not written: the error says so and gives
-    // the stride that fits.
+    // A page whose recording data would be larger before deflate (base64 of the float32 and
+    // bytes) is not written: the error says so and gives the stride that fits.
     std::uint64_t maxDataBytes = 400000000;
     std::string assetsDirectory;  // three.min.js, OrbitControls.js, viewer.js, viewer.css
 };

@@ -15,13 +15,14 @@
 // data-frame, data-time, data-load-ms, data-fps, data-errors; its text is the clock.
 (function () {
     'use strict';
-    var errors = [];
+    var errors = (window.soroErrors || []).slice();  // from the page's first script (Page.cpp)
     var statusElement = null;
     function noteError(text) {
         errors.push(String(text));
         if (statusElement) statusElement.setAttribute('data-errors', String(errors.length));
     }
     window.addEventListener('error', function (e) { noteError(e.message); });
+    window.addEventListener('unhandledrejection', function (e) { noteError(e.reason); });
     var consoleError = console.error.bind(console);
     console.error = function () { noteError(Array.prototype.join.call(arguments, ' ')); consoleError.apply(null, arguments); };
 
@@ -35,30 +36,68 @@
     var showUi = params.get('ui') !== '0' && !onlySurface;
     var background = /^[0-9a-fA-F]{6}$/.test(params.get('bg') || '') ? parseInt(params.get('bg'), 16) : 0x1d232b;
 
+    // The state for the tests, from the start (a failed decoding shows in data-errors).
+    statusElement = document.createElement('div');
+    statusElement.id = 'soro-status';
+    statusElement.setAttribute('data-errors', String(errors.length));
+    document.body.appendChild(statusElement);
+
     // ---- Data ----
-    function bytesOf(id) {
-        var text = document.getElementById(id).textContent;
-        if (typeof Uint8Array.fromBase64 === 'function') return Uint8Array.fromBase64(text);  // native, fast
-        var binary = atob(text);
-        var out = new Uint8Array(binary.length);
-        for (var i = 0; i < binary.length; ++i) out[i] = binary.charCodeAt(i);
-        return out;
+    // A block of the page (Page.cpp, encodeBlock): base64 of the deflated bytes grouped by rank,
+    // each value XORed with the previous frame's. Resolves to a Float32Array (4-byte values) or
+    // a Uint8Array.
+    function decodeBlock(id) {
+        var element = document.getElementById(id);
+        var frames = Number(element.dataset.frames), width = Number(element.dataset.width), valueBytes = Number(element.dataset.bytes);
+        var text = element.textContent, packed;
+        if (typeof Uint8Array.fromBase64 === 'function') packed = Uint8Array.fromBase64(text);  // native, fast
+        else {
+            var binary = atob(text);
+            packed = new Uint8Array(binary.length);
+            for (var i = 0; i < binary.length; ++i) packed[i] = binary.charCodeAt(i);
+        }
+        var stream = new Blob([packed]).stream().pipeThrough(new DecompressionStream('deflate'));
+        return new Response(stream).arrayBuffer().then(function (buffer) {
+            var planes = new Uint8Array(buffer), count = frames * width;
+            if (planes.length !== count * valueBytes) throw new Error(id + ': ' + planes.length + ' bytes, expected ' + count * valueBytes);
+            var values;
+            if (valueBytes === 4) {
+                // Bytes of rank 0 (least significant) to 3, one plane each: one value per read of four.
+                values = new Uint32Array(count);
+                var p0 = planes.subarray(0, count), p1 = planes.subarray(count, 2 * count),
+                    p2 = planes.subarray(2 * count, 3 * count), p3 = planes.subarray(3 * count, 4 * count);
+                for (var j = 0; j < count; ++j) values[j] = (p0[j] | (p1[j] << 8) | (p2[j] << 16) | (p3[j] << 24)) >>> 0;
+            } else {
+                values = planes;
+            }
+            for (var k = 1; k < frames; ++k) {
+                var row = k * width, previous = row - width;
+                for (var n = 0; n < width; ++n) values[row + n] ^= values[previous + n];
+            }
+            return valueBytes === 4 ? new Float32Array(values.buffer) : values;
+        });
     }
-    function floatsOf(id) { return new Float32Array(bytesOf(id).buffer); }
     var startMs = performance.now();  // the page's HTML and three.js parsed
     var meta = JSON.parse(document.getElementById('soro-meta').textContent);
-    var times = floatsOf('soro-times');
+    var ids = ['soro-times', 'soro-rest'];
+    meta.bodies.forEach(function (b, i) { ids.push('soro-positions-' + i, 'soro-stress-' + i); });
+    Promise.all(ids.map(decodeBlock)).then(function (blocks) { start(meta, blocks); }).catch(function (e) {
+        noteError('the recording could not be decoded: ' + (e && e.message ? e.message : e));
+        consoleError(e);
+    });
+
+    function start(meta, blocks) {
+    var times = blocks[0];
     var frameCount = meta.frames;
-    var rest = floatsOf('soro-rest');
+    var rest = blocks[1];
     var restFloats = meta.restFloats;
     var bodies = meta.bodies.map(function (b, i) {
         return {
             name: b.name, nodes: b.nodes.length, rest: new Float32Array(b.rest), triangles: b.triangles,
-            positions: floatsOf('soro-positions-' + i), stress: bytesOf('soro-stress-' + i), stressMax: meta.stressMax[i],
+            positions: blocks[2 + 2 * i], stress: blocks[3 + 2 * i], stressMax: meta.stressMax[i],
             hasStress: b.vonMises
         };
     });
-
     var decodedMs = performance.now();
 
     // ---- Scene ----
@@ -323,10 +362,7 @@
     var playing = !params.has('frame') && params.get('play') !== '0';
     var speed = numberParam('speed', 1);
     var playTime = times[0];
-    statusElement = document.createElement('div');
-    statusElement.id = 'soro-status';
     statusElement.setAttribute('data-frames', String(frameCount));
-    statusElement.setAttribute('data-errors', String(errors.length));
     var panel = document.createElement('div');
     panel.id = 'soro-panel';
     panel.innerHTML =
@@ -401,6 +437,7 @@
         camera.aspect = window.innerWidth / window.innerHeight;
         camera.updateProjectionMatrix();
         renderer.setSize(window.innerWidth, window.innerHeight);
+        render();
     });
 
     // The frame shown at simulated time t: the last one at or before t.
@@ -463,4 +500,5 @@
     statusElement.setAttribute('data-build-ms', (readyMs - decodedMs).toFixed(0));
     statusElement.setAttribute('data-ready', '1');
     requestAnimationFrame(tick);
+    }  // start
 })();
