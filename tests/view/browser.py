@@ -1,15 +1,13 @@
 """Headless Chromium for the viewer's tests and measurements (tests/view, docs/viewer.md).
 
-Runs Debian's /usr/bin/chromium on a page from disk (file://) with software WebGL (SwiftShader):
-dump_dom() returns the page's DOM after load and its console output, screenshot() a PNG. Also the
-independent silhouette of a recorded run: the projection of its soft bodies' surface triangles at
+Runs Debian's /usr/bin/chromium on a page from disk (file://) with software WebGL (SwiftShader)
+and drives it through the DevTools protocol (Page). Also the independent silhouette of a recorded run: the projection of its soft bodies' surface triangles at
 one frame, read from the recording files (view/recording.json, view/frames.f32), with the camera
 matrices of three.js's PerspectiveCamera.lookAt.
 """
 import json
 import math
 import os
-import re
 import subprocess
 import tempfile
 
@@ -17,15 +15,6 @@ import numpy as np
 from PIL import Image, ImageDraw
 
 CHROMIUM = os.environ.get("SORO_CHROMIUM", "/usr/bin/chromium")
-
-
-def _chromium(args, timeout=120):
-    with tempfile.TemporaryDirectory(prefix="soro-chromium-", ignore_cleanup_errors=True) as profile:
-        command = [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--use-angle=swiftshader",
-                   "--enable-unsafe-swiftshader", "--disable-quic", "--no-first-run", "--disable-background-networking",
-                   "--disable-component-update", "--disable-sync", "--disable-extensions", "--mute-audio",
-                   "--user-data-dir=" + profile, "--enable-logging=stderr", "--v=0"] + args
-        return subprocess.run(command, capture_output=True, text=True, timeout=timeout)
 
 
 def url(page, **params):
@@ -42,28 +31,6 @@ def console_problems(stderr):
         if "net::ERR_" in line:
             problems.append(line)
     return problems
-
-
-def dump_dom(page_url, window=(960, 640), extra=()):
-    result = _chromium(["--window-size=%d,%d" % window, "--dump-dom"] + list(extra) + [page_url])
-    return result.stdout, result.stderr
-
-
-def status(dom):
-    """The attributes of the page's #soro-status element and its text."""
-    match = re.search(r'<div id="soro-status"([^>]*)>([^<]*)</div>', dom)
-    if not match:
-        return None
-    attributes = dict(re.findall(r'(data-[a-z-]+)="([^"]*)"', match.group(1)))
-    attributes["text"] = match.group(2)
-    return attributes
-
-
-def screenshot(page_url, path, window=(480, 360)):
-    result = _chromium(["--window-size=%d,%d" % window, "--screenshot=" + path, page_url])
-    if not os.path.exists(path):
-        raise RuntimeError("chromium wrote no screenshot: " + result.stderr[-2000:])
-    return np.asarray(Image.open(path).convert("RGB")), result.stderr
 
 
 def read_recording(output_dir):
@@ -137,60 +104,117 @@ def near_boundary(mask, radius):
     return out
 
 
-def evaluate_after(page_url, seconds, expression, window=(960, 640)):
-    """Opens the page in headless Chromium, waits `seconds` of wall time and returns the value of
-    the JavaScript `expression` (through the DevTools protocol on a pipe, --remote-debugging-pipe),
-    e.g. the frames drawn while the page plays: a measurement of wall-clock rates, which
-    --dump-dom (right after load) cannot give."""
-    import time
-    read_fd, chromium_write = os.pipe()
-    chromium_read, write_fd = os.pipe()
-    with tempfile.TemporaryDirectory(prefix="soro-chromium-", ignore_cleanup_errors=True) as profile:
-        command = [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--use-angle=swiftshader",
-                   "--enable-unsafe-swiftshader", "--no-first-run", "--disable-background-networking",
-                   "--disable-component-update", "--disable-sync", "--mute-audio", "--user-data-dir=" + profile,
-                   "--remote-debugging-pipe", "--window-size=%d,%d" % window, page_url]
+class Page:
+    """A page open in headless Chromium, driven through the DevTools protocol on a pipe
+    (--remote-debugging-pipe: JSON messages ending in NUL on fds 3 and 4): waits until the viewer
+    is ready (its #soro-status data-ready, after its data is decoded), evaluates expressions, takes
+    screenshots (Page.captureScreenshot, the viewport of --window-size). Console errors and
+    uncaught exceptions reported after attaching are collected in `problems`; the page itself
+    counts those from its first script on (data-errors); Chromium's stderr is kept in `stderr`."""
+
+    def __init__(self, page_url, window=(960, 640), timeout=90):
+        import time
+        self.profile = tempfile.TemporaryDirectory(prefix="soro-chromium-", ignore_cleanup_errors=True)
+        self.log = tempfile.TemporaryFile(mode="w+")
+        self.problems = []
+        self.buffer = b""
+        self.next_id = 0
+        chromium_read, self.write_fd = os.pipe()
+        self.read_fd, chromium_write = os.pipe()
+
         def pipe_fds():  # in the child: the protocol's fds 3 (Chromium reads) and 4 (it writes)
             r, w = os.dup(chromium_read), os.dup(chromium_write)
             os.dup2(r, 3)
             os.dup2(w, 4)
 
-        process = subprocess.Popen(command, pass_fds=(3, 4), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                                   preexec_fn=pipe_fds, start_new_session=True)
+        command = [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--use-angle=swiftshader",
+                   "--enable-unsafe-swiftshader", "--disable-quic", "--no-first-run", "--disable-background-networking",
+                   "--disable-component-update", "--disable-sync", "--disable-extensions", "--mute-audio",
+                   "--user-data-dir=" + self.profile.name, "--enable-logging=stderr", "--v=0", "--remote-debugging-pipe",
+                   "--window-size=%d,%d" % window, "about:blank"]
+        self.process = subprocess.Popen(command, pass_fds=(3, 4), stdout=subprocess.DEVNULL, stderr=self.log,
+                                        preexec_fn=pipe_fds, start_new_session=True)
         os.close(chromium_read)
         os.close(chromium_write)
-        buffer = b""
-        next_id = [0]
-
-        def call(method, params=None, session=None):
-            next_id[0] += 1
-            message = {"id": next_id[0], "method": method, "params": params or {}}
-            if session:
-                message["sessionId"] = session
-            os.write(write_fd, json.dumps(message).encode() + b"\0")
-            nonlocal buffer
-            while True:
-                while b"\0" not in buffer:
-                    chunk = os.read(read_fd, 1 << 20)
-                    if not chunk:
-                        raise RuntimeError("chromium closed the DevTools pipe")
-                    buffer += chunk
-                line, buffer = buffer.split(b"\0", 1)
-                reply = json.loads(line)
-                if reply.get("id") == next_id[0]:
-                    return reply
-
         try:
             start = time.time()
             targets = []
-            while not targets and time.time() - start < 30:
-                targets = [t for t in call("Target.getTargets")["result"]["targetInfos"] if t["type"] == "page"]
-            session = call("Target.attachToTarget", {"targetId": targets[0]["targetId"], "flatten": True})["result"]["sessionId"]
-            time.sleep(seconds)
-            reply = call("Runtime.evaluate", {"expression": expression, "returnByValue": True}, session)
-            return reply["result"]["result"].get("value")
-        finally:
-            os.killpg(process.pid, 9)  # the browser and its helper processes (its own session)
-            process.wait()
-            os.close(read_fd)
-            os.close(write_fd)
+            while not targets and time.time() - start < timeout:
+                targets = [t for t in self.call("Target.getTargets")["targetInfos"] if t["type"] == "page"]
+            self.session = self.call("Target.attachToTarget", {"targetId": targets[0]["targetId"], "flatten": True})["sessionId"]
+            self.call("Runtime.enable", session=True)
+            # The viewport exactly window (CSS px, device pixel ratio 1), then the page.
+            self.call("Emulation.setDeviceMetricsOverride",
+                      {"width": window[0], "height": window[1], "deviceScaleFactor": 1, "mobile": False}, session=True)
+            self.call("Page.navigate", {"url": page_url}, session=True)
+            time.sleep(0.2)
+            while time.time() - start < timeout:
+                state = self.status()
+                if state and (state.get("data-ready") == "1" or state.get("data-errors", "0") != "0"):
+                    break
+                time.sleep(0.05)
+        except Exception:
+            self.close()
+            raise
+
+    def call(self, method, params=None, session=False):
+        self.next_id += 1
+        message = {"id": self.next_id, "method": method, "params": params or {}}
+        if session:
+            message["sessionId"] = self.session
+        os.write(self.write_fd, json.dumps(message).encode() + b"\0")
+        while True:
+            while b"\0" not in self.buffer:
+                chunk = os.read(self.read_fd, 1 << 20)
+                if not chunk:
+                    raise RuntimeError("chromium closed the DevTools pipe")
+                self.buffer += chunk
+            line, self.buffer = self.buffer.split(b"\0", 1)
+            reply = json.loads(line)
+            if reply.get("method") == "Runtime.exceptionThrown":
+                self.problems.append(reply["params"]["exceptionDetails"].get("text", "exception"))
+            elif reply.get("method") == "Runtime.consoleAPICalled" and reply["params"]["type"] in ("error", "assert"):
+                self.problems.append(" ".join(str(a.get("value", a.get("description", ""))) for a in reply["params"]["args"]))
+            if reply.get("id") == self.next_id:
+                if "error" in reply:
+                    raise RuntimeError("%s: %s" % (method, reply["error"]))
+                return reply["result"]
+
+    def evaluate(self, expression):
+        return self.call("Runtime.evaluate", {"expression": expression, "returnByValue": True}, session=True)["result"].get("value")
+
+    def status(self):
+        """The data- attributes of #soro-status and its text (None before it exists)."""
+        value = self.evaluate("(function () { var s = document.getElementById('soro-status'); if (!s) return null;"
+                              " var out = {text: s.textContent}; for (var i = 0; i < s.attributes.length; ++i)"
+                              " out[s.attributes[i].name] = s.attributes[i].value; return JSON.stringify(out); })()")
+        return json.loads(value) if value else None
+
+    def screenshot(self, path):
+        import base64
+        data = self.call("Page.captureScreenshot", {"format": "png"}, session=True)["data"]
+        with open(path, "wb") as f:
+            f.write(base64.b64decode(data))
+        return np.asarray(Image.open(path).convert("RGB"))
+
+    @property
+    def stderr(self):
+        self.log.seek(0)
+        return self.log.read()
+
+    def close(self):
+        if self.process.poll() is None:
+            os.killpg(self.process.pid, 9)  # the browser and its helper processes (its own session)
+        self.process.wait()
+        for fd in (self.read_fd, self.write_fd):
+            try:
+                os.close(fd)
+            except OSError:
+                pass
+        self.profile.cleanup()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()

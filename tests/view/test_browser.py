@@ -48,32 +48,34 @@ def main():
     check(frames.shape[0] == 21, "the recording holds the 21 samples (%d)" % frames.shape[0])
 
     # The page as it opens: no error, 21 frames, the clock.
-    dom, stderr = browser.dump_dom(browser.url(page, frame=12))
-    state = browser.status(dom) or {}
-    problems = browser.console_problems(stderr)
-    check(state.get("data-ready") == "1", "the page is ready after load")
-    check(state.get("data-errors") == "0" and not problems, "no console error (%s)" % (problems[:3] or state.get("data-errors")))
-    check(state.get("data-frames") == "21", "21 frames shown (%s)" % state.get("data-frames"))
-    check(state.get("data-frame") == "12", "frame=12 shows frame 12 (%s)" % state.get("data-frame"))
-    shown_time = float(state.get("data-time", "nan"))
-    check(abs(shown_time - 0.12) < 1e-6 and abs(shown_time - frames[12, 0]) < 1e-6,
-          "the time shown at frame 12 is the run's t_12 = 12 dt = 0.12 s (%s)" % shown_time)
-    check("t = 0.120 s" in state.get("text", "") and "frame 13 / 21" in state.get("text", ""),
-          "the clock reads t = 0.120 s, frame 13 / 21 (%r)" % state.get("text"))
-
-    # The default view is not blank: the robot, its cables and the overlay in many colours.
     shot_dir = os.environ.get("SORO_VIEWER_SHOTS", work)
-    image, stderr = browser.screenshot(browser.url(page, frame=20), os.path.join(shot_dir, "diamond_default.png"), (640, 480))
-    background = np.array([0x1d, 0x23, 0x2b])
-    drawn = np.abs(image.astype(int) - background).sum(axis=2) > 30
-    colours = len(np.unique(image.reshape(-1, 3)[::7], axis=0))
-    check(drawn.mean() > 0.05 and colours > 50, "the canvas is not blank (%.1f %% drawn, %d colours)" % (100 * drawn.mean(), colours))
+    with browser.Page(browser.url(page, frame=12), (640, 480)) as opened:
+        state = opened.status() or {}
+        problems = opened.problems + browser.console_problems(opened.stderr)
+        check(state.get("data-ready") == "1", "the page is ready after load (%s)" % state)
+        check(state.get("data-errors") == "0" and not problems, "no console error (%s)" % (problems[:3] or state.get("data-errors")))
+        check(state.get("data-frames") == "21", "21 frames shown (%s)" % state.get("data-frames"))
+        check(state.get("data-frame") == "12", "frame=12 shows frame 12 (%s)" % state.get("data-frame"))
+        shown_time = float(state.get("data-time", "nan"))
+        check(abs(shown_time - 0.12) < 1e-6 and abs(shown_time - frames[12, 0]) < 1e-6,
+              "the time shown at frame 12 is the run's t_12 = 12 dt = 0.12 s (%s)" % shown_time)
+        check("t = 0.120 s" in state.get("text", "") and "frame 13 / 21" in state.get("text", ""),
+              "the clock reads t = 0.120 s, frame 13 / 21 (%r)" % state.get("text"))
+        # The default view is not blank: the robot, its cables and the overlay in many colours.
+        image = opened.screenshot(os.path.join(shot_dir, "diamond_frame12.png"))
+        check(image.shape == (480, 640, 3), "the screenshot is the window's size (%s)" % (image.shape,))
+        background = np.array([0x1d, 0x23, 0x2b])
+        drawn = np.abs(image.astype(int) - background).sum(axis=2) > 30
+        colours = len(np.unique(image.reshape(-1, 3)[::7], axis=0))
+        check(drawn.mean() > 0.05 and colours > 50, "the canvas is not blank (%.1f %% drawn, %d colours)" % (100 * drawn.mean(), colours))
 
     # The silhouette of frame 20 against the projection of the recorded surface at frame 20.
     eye, target, fov, size = (260.0, -380.0, 240.0), (0.0, 0.0, 60.0), 40.0, (480, 360)
     camera = ",".join("%g" % v for v in eye + target)
-    image, _ = browser.screenshot(browser.url(page, frame=20, camera=camera, fov=fov, only="surface", bg="000000"),
-                                  os.path.join(shot_dir, "diamond_silhouette_20.png"), size)
+    with browser.Page(browser.url(page, frame=20, camera=camera, fov=fov, only="surface", bg="000000"), size) as opened:
+        state = opened.status() or {}
+        check(state.get("data-ready") == "1" and state.get("data-frame") == "20", "surfaces only: frame 20 shown (%s)" % state)
+        image = opened.screenshot(os.path.join(shot_dir, "diamond_silhouette_20.png"))
     mask = image.sum(axis=2) > 3 * 60
     expected = browser.silhouette(description, frames, 20, eye, target, fov, *size)
     rest = browser.silhouette(description, frames, 0, eye, target, fov, *size)
@@ -90,9 +92,9 @@ def main():
     pendulum_dir = os.path.join(work, "pendulum")
     page = record(soro, os.path.join(source, "scenes", "double_pendulum.xml"), pendulum_dir, 50)
     _, frames = browser.read_recording(pendulum_dir)
-    dom, stderr = browser.dump_dom(browser.url(page, frame=50))
-    state = browser.status(dom) or {}
-    problems = browser.console_problems(stderr)
+    with browser.Page(browser.url(page, frame=50)) as opened:
+        state = opened.status() or {}
+        problems = opened.problems + browser.console_problems(opened.stderr)
     check(state.get("data-ready") == "1" and state.get("data-errors") == "0" and not problems,
           "rigid bodies only: the page opens without error (%s)" % (problems[:3] or state))
     check(state.get("data-frames") == "51" and abs(float(state.get("data-time", "nan")) - frames[50, 0]) < 1e-6,
