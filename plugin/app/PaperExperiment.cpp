@@ -94,8 +94,7 @@ Outcome runOne(const Experiment& experiment, const ExperimentOptions& options) {
             row.saturated = c.saturated;
             rows.push_back(std::move(row));
         };
-        // The viewer's recording, in the run's directory; its page beside the figures (at most
-        // about 1000 frames).
+        // The viewer's recording, in the run's directory; its page beside the figures.
         std::unique_ptr<ViewRecording> recording;
         if (!options.viewerAssets.empty()) {
             recording = std::make_unique<ViewRecording>(*scene);
@@ -112,7 +111,11 @@ Outcome runOne(const Experiment& experiment, const ExperimentOptions& options) {
             page.outputDirectory = run.outputDirectory;
             page.pageFile = (std::filesystem::path(options.outputDirectory) / (out.name + ".html")).string();
             page.assetsDirectory = options.viewerAssets;
-            page.stride = std::max(1L, static_cast<long>(std::ceil((static_cast<double>(summary.samples) + 1) / 1000.0)));
+            // Every control sample at most (the controller's period, 3 samples), fewer for the long
+            // tracking runs: at most about 400 frames, some 50 MB (two Diamonds, 6800 surface nodes).
+            const long control = std::max(1L, controller->getSampleStride());
+            const double controlSamples = (static_cast<double>(summary.samples) + 1) / static_cast<double>(control);
+            page.stride = control * std::max(1L, static_cast<long>(std::ceil(controlSamples / 400.0)));
             try {
                 const view::PageSummary written = view::writeViewerPage(page);
                 char line[512];

@@ -16,8 +16,9 @@
 //                loop error against time (matplotlib, plugin/app/plot_paper.py), when python3
 //                with matplotlib is there (otherwise a note; the CSVs and tables are written);
 //   <name>.html  the browser viewer of the run (docs/viewer.md; recorded in <name>/view/): the
-//                plant and the observer, the cables, the goal and the measured trajectory; at most
-//                about 1000 frames (every N-th sample of the tracking runs).
+//                plant and the observer, the cables, the goal and the measured trajectory; one
+//                frame per control sample (T = 30 ms), every third one of the tracking runs (at
+//                most about 400 frames).
 #include "core/Scene.h"
 
 #include <string>
