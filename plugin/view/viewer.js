@@ -135,7 +135,7 @@
         e1.sub(up.clone().multiplyScalar(e1.dot(up))).normalize();
         var e2 = new THREE.Vector3().crossVectors(up, e1);
         var direction = e1.multiplyScalar(0.55).add(e2.multiplyScalar(-0.8)).add(up.clone().multiplyScalar(0.45)).normalize();
-        var distance = radius / Math.sin(THREE.Math.degToRad(camera.fov / 2)) * 1.1;
+        var distance = radius / Math.sin(THREE.Math.degToRad(camera.fov / 2)) * 0.85;
         camera.position.copy(center).add(direction.multiplyScalar(distance));
     }
     camera.near = Math.max(0.1, radius / 100);
@@ -191,13 +191,17 @@
         var geometry = new THREE.BufferGeometry();
         var attribute = new THREE.BufferAttribute(new Float32Array(3 * points), 3);
         geometry.setAttribute('position', attribute);
-        var line = new THREE.Line(geometry, new THREE.LineBasicMaterial({ color: color }));
+        // Drawn over the robot (no depth test): cables run inside it, the measured trajectory on its top.
+        var line = new THREE.Line(geometry, new THREE.LineBasicMaterial({ color: color, depthTest: false, transparent: true }));
         line.frustumCulled = false;
+        line.renderOrder = 2;
         overlay.add(line);
         return { line: line, attribute: attribute, geometry: geometry };
     }
-    function makeSphere(r, color) {
-        var mesh = new THREE.Mesh(new THREE.SphereBufferGeometry(r, 16, 12), new THREE.MeshLambertMaterial({ color: color }));
+    function makeSphere(r, color, onTop) {
+        var mesh = new THREE.Mesh(new THREE.SphereBufferGeometry(r, 16, 12),
+                                  new THREE.MeshLambertMaterial({ color: color, depthTest: !onTop, transparent: !!onTop }));
+        if (onTop) mesh.renderOrder = 3;
         overlay.add(mesh);
         return mesh;
     }
@@ -208,15 +212,15 @@
     });
     var effectors = meta.effectors.map(function (e) {
         var item = { offset: offset, points: e.points, spheres: [] };
-        for (var i = 0; i < e.points; ++i) item.spheres.push(makeSphere(pointSize, 0x3fa7ff));
+        for (var i = 0; i < e.points; ++i) item.spheres.push(makeSphere(pointSize, 0x3fa7ff, true));
         offset += 3 * e.points;
         return item;
     });
     var goals = meta.goals.map(function (g) {
         var item = { offset: offset, points: g.points, goalSpheres: [], trails: [] };
         for (var i = 0; i < g.points; ++i) {
-            var s = makeSphere(pointSize * 1.1, 0x40e070);
-            s.material.transparent = true; s.material.opacity = 0.8;
+            var s = makeSphere(pointSize * 1.3, 0x40e070, true);
+            s.material.opacity = 0.7;
             item.goalSpheres.push(s);
             // The measured trajectory: every frame's measurement, drawn up to the current frame.
             var trail = makeLine(frameCount, 0xff4f7f);
@@ -393,8 +397,10 @@
     if (!bodies.some(function (b) { return b.hasStress; })) colorSelect.querySelector('option[value="vonMises"]').disabled = true;
     Array.prototype.forEach.call(speedSelect.options, function (o) { if (Number(o.value) === speed) speedSelect.value = o.value; });
     panel.querySelector('#soro-title').textContent = meta.scene + ': ' + frameCount + ' frames' +
-        (meta.stride > 1 ? ' (every ' + meta.stride + 'th of ' + meta.recordedFrames + ')' : '') +
-        ', ' + bodies.map(function (b) { return b.name; }).join(', ');
+        (meta.stride > 1 ? ' (one every ' + meta.stride + ' samples, of ' + meta.recordedFrames + ')' : '') +
+        (bodies.length ? ', ' + bodies.map(function (b, i) { return b.name + (bodies.length > 1 && i !== largest ? ' (translucent)' : ''); }).join(', ') : '') +
+        (cables.length ? '; cables orange' : '') + (effectors.length ? ', effectors blue' : '') +
+        (goals.length ? ', goal green, measured trajectory pink' : '');
     // The bar: the ramp, bottom to top.
     (function () {
         var canvas = colorBar.querySelector('#soro-bar'), context = canvas.getContext('2d');
