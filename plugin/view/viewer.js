@@ -103,7 +103,17 @@
     // ---- Scene ----
     var up = new THREE.Vector3(meta.up[0], meta.up[1], meta.up[2]);
     THREE.Object3D.DefaultUp.copy(up);
-    var renderer = new THREE.WebGLRenderer({ antialias: params.get('aa') !== '0', preserveDrawingBuffer: true });
+    // Antialiasing, unless WebGL runs in software (SwiftShader, e.g. headless Chromium without a
+    // GPU), where multisampling costs about half the frame rate; aa=0|1 decides.
+    function isSoftwareWebGL() {
+        var gl = document.createElement('canvas').getContext('webgl');
+        var info = gl && gl.getExtension('WEBGL_debug_renderer_info');
+        var name = info ? String(gl.getParameter(info.UNMASKED_RENDERER_WEBGL)) : '';
+        if (gl && gl.getExtension('WEBGL_lose_context')) gl.getExtension('WEBGL_lose_context').loseContext();
+        return /SwiftShader|llvmpipe|software/i.test(name);
+    }
+    var antialias = params.has('aa') ? params.get('aa') !== '0' : !isSoftwareWebGL();
+    var renderer = new THREE.WebGLRenderer({ antialias: antialias });
     renderer.setPixelRatio(window.devicePixelRatio || 1);
     renderer.setSize(window.innerWidth, window.innerHeight);
     renderer.setClearColor(background, 1);
