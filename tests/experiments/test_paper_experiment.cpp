@@ -18,6 +18,12 @@ TEST(PaperExperiment, PositioningPairMeetsTheAcceptance) {
     // 8 s of control at T = 30 ms: 267 control samples (t = 1.5 ... 9.48 s).
     EXPECT_EQ(meanAfter(dir / "cpc.csv", "error_norm", -1).second, 267);
     EXPECT_TRUE(std::filesystem::exists(dir / "table1.md"));
+    // The viewer of each run beside the figures, one frame per control sample (docs/viewer.md).
+    for (const char* name : {"cpc", "opc"}) {
+        EXPECT_GT(std::filesystem::file_size(dir / (std::string(name) + ".html")), 1000000u) << name;
+        EXPECT_NE(r.output.find("Viewer of " + std::string(name) + ": " + (dir / name).string() + ".html (318 frames, "), std::string::npos)
+            << r.output;
+    }
     if (std::filesystem::exists("/usr/bin/python3") && std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") == 0)
         EXPECT_TRUE(std::filesystem::exists(dir / "fig3_positioning.png")) << r.output;
 }
