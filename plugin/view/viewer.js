@@ -145,7 +145,10 @@
         e1.sub(up.clone().multiplyScalar(e1.dot(up))).normalize();
         var e2 = new THREE.Vector3().crossVectors(up, e1);
         var direction = e1.multiplyScalar(0.55).add(e2.multiplyScalar(-0.8)).add(up.clone().multiplyScalar(0.45)).normalize();
-        var distance = radius / Math.sin(THREE.Math.degToRad(camera.fov / 2)) * 0.85;
+        // The bounding sphere fits the narrower of the two fields of view.
+        var halfFov = THREE.Math.degToRad(camera.fov / 2);
+        var narrower = Math.min(halfFov, Math.atan(Math.tan(halfFov) * camera.aspect));
+        var distance = 1.15 * radius / Math.sin(narrower);  // a margin for the panel
         camera.position.copy(center).add(direction.multiplyScalar(distance));
     }
     camera.near = Math.max(0.1, radius / 100);
