@@ -444,13 +444,13 @@
         else playTime = times[current];
         updateClock();
     });
-    slider.addEventListener('input', function () { playing = false; showFrame(Number(slider.value)); playTime = times[current]; });
+    slider.addEventListener('input', function () { playing = false; showFrame(Number(slider.value)); render(); playTime = times[current]; });
     speedSelect.addEventListener('change', function () { speed = Number(speedSelect.value); });
-    colorSelect.addEventListener('change', function () { colorMode = colorSelect.value; updateColorBar(); showFrame(current); });
+    colorSelect.addEventListener('change', function () { colorMode = colorSelect.value; updateColorBar(); showFrame(current); render(); });
     window.addEventListener('keydown', function (e) {
         if (e.key === ' ') { playButton.click(); e.preventDefault(); }
-        if (e.key === 'ArrowRight') { playing = false; showFrame(current + 1); playTime = times[current]; }
-        if (e.key === 'ArrowLeft') { playing = false; showFrame(current - 1); playTime = times[current]; }
+        if (e.key === 'ArrowRight') { playing = false; showFrame(current + 1); render(); playTime = times[current]; }
+        if (e.key === 'ArrowLeft') { playing = false; showFrame(current - 1); render(); playTime = times[current]; }
     });
     window.addEventListener('resize', function () {
         camera.aspect = window.innerWidth / window.innerHeight;
@@ -477,18 +477,23 @@
         light.position.copy(camera.position);
         renderer.render(scene, camera);
     }
+    // Draws only when something changed: a new frame while playing (every frame in turn with
+    // measure), the camera moved (the controls' change event), a control used.
     function tick(now) {
         if (playing && last !== null) {
-            playTime += (now - last) / 1000 * speed;
-            if (playTime > times[frameCount - 1]) playTime = times[0];  // loop
-            var k = frameAt(playTime);
-            var start = performance.now();
-            if (k !== current || measureSeconds > 0) showFrame(measureSeconds > 0 ? (current + 1) % frameCount : k);
-            render();
-            updateMs += performance.now() - start;
-        } else {
-            controls.update();
-            render();
+            var k;
+            if (measureSeconds > 0) k = (current + 1) % frameCount;
+            else {
+                playTime += (now - last) / 1000 * speed;
+                if (playTime > times[frameCount - 1]) playTime = times[0];  // loop
+                k = frameAt(playTime);
+            }
+            if (k !== current) {
+                var start = performance.now();
+                showFrame(k);
+                render();
+                updateMs += performance.now() - start;
+            }
         }
         last = now;
         if (measureSeconds > 0) {
@@ -503,7 +508,7 @@
         }
         requestAnimationFrame(tick);
     }
-    controls.addEventListener('change', function () { if (!playing) render(); });
+    controls.addEventListener('change', render);
 
     updateColorBar();
     showFrame(Math.round(numberParam('frame', 0)));
