@@ -1,8 +1,8 @@
 """The viewer page in a real browser (headless Chromium): docs/viewer.md, "Tests".
 
 Usage: test_browser.py SORO_BINARY SOURCE_DIR WORK_DIR
-Records two runs with `soro run --view` (the soro Diamond pulled by its north cable, quasi-static,
-20 samples; the double pendulum, rigid bodies only), opens their pages from disk and checks:
+Records three runs with `soro run --view` (the soro Diamond pulled by its north cable, quasi-static,
+20 samples; CPCD for 0.3 s with control from 0.06 s; the double pendulum, rigid bodies only), opens their pages from disk and checks:
 no console error, the canvas not blank, the number of frames and the time shown at a chosen frame
 against the run, and the screenshot of a chosen frame (surfaces only, flat background, fixed
 camera) against the silhouette of the robot at that frame projected independently from the
@@ -87,6 +87,36 @@ def main():
     near = browser.near_boundary(expected, 2)
     check(differ[~near].sum() <= 0.002 * expected.sum(),
           "the pixels that differ lie within 2 px of the projected outline (%d farther)" % differ[~near].sum())
+
+    # A paper experiment, short: CPCD (plant and observer, eight cables, two effectors, the
+    # controller's goal and measurement, the ball on its string) with control from t = 0.06 s.
+    cpcd_dir = os.path.join(work, "cpcd")
+    run = subprocess.run([soro, "run", os.path.join(source, "scenes", "paper", "cpcd.xml"), "--duration", "0.3", "--set",
+                          "Control/controller.startTime=0.06", "--set", "Control/goal.startWindow=0.03", "--output", cpcd_dir,
+                          "--view", "--quiet"], capture_output=True, text=True)
+    check(run.returncode == 0, "soro run cpcd.xml --view exits 0 (%s)" % run.stderr.strip()[-300:])
+    description, frames = browser.read_recording(cpcd_dir)
+    check([len(description[k]) for k in ("bodies", "cables", "effectors", "goals", "balls")] == [2, 8, 2, 1, 1],
+          "CPCD: 2 soft bodies, 8 cables, 2 effectors, 1 goal, 1 ball recorded")
+    rest = frames[:, 1 + sum(4 * len(b["nodes"]) for b in description["bodies"]):]
+    cables = sum(3 * c["points"] for c in description["cables"]) + sum(3 * e["points"] for e in description["effectors"])
+    goal, measured, ball = rest[-1, cables:cables + 3], rest[-1, cables + 3:cables + 6], rest[-1, cables + 6:cables + 12]
+    check(np.isnan(rest[0, cables]) and np.all(np.isfinite(goal)) and np.linalg.norm(goal - measured) < 40,
+          "CPCD: no goal before control, then the goal and the measurement (%s, %s)" % (goal, measured))
+    check(abs(np.linalg.norm(ball[3:] - ball[:3]) - 100) < 1, "CPCD: the ball 100 mm from its pivot (%.3f)" % np.linalg.norm(ball[3:] - ball[:3]))
+    eye, target, size = (300.0, -420.0, 260.0), (0.0, 0.0, 60.0), (480, 360)
+    camera = ",".join("%g" % v for v in eye + target)
+    with browser.Page(browser.url(os.path.join(cpcd_dir, "view.html"), frame=30, camera=camera, ui=0, color="none"), size) as opened:
+        state = opened.status() or {}
+        problems = opened.problems + browser.console_problems(opened.stderr)
+        check(state.get("data-ready") == "1" and state.get("data-errors") == "0" and not problems and state.get("data-frames") == "31",
+              "CPCD: the page opens without error, 31 frames (%s)" % (problems[:3] or state))
+        image = opened.screenshot(os.path.join(shot_dir, "cpcd_frame30.png")).astype(int)
+    # The goal (green, drawn over the robot) where the camera projects it.
+    x, y = browser.project(goal[None, :].astype(float), eye, target, description["up"], 40.0, *size)[0]
+    patch = image[int(y) - 2:int(y) + 3, int(x) - 2:int(x) + 3].reshape(-1, 3).mean(axis=0)
+    check(patch[1] > patch[0] + 40 and patch[1] > patch[2] + 20, "CPCD: the goal is drawn green at its projection (%d, %d): %s"
+          % (x, y, patch.round()))
 
     # A run without soft bodies: the double pendulum's two rigid bodies.
     pendulum_dir = os.path.join(work, "pendulum")
