@@ -7,7 +7,7 @@
 
 namespace soro {
 
-void ActuatorSchedule::init(Scene& scene) {
+void ActuatorSchedule::init(Scene& /*scene*/) {
     actuator_ = actuator.get();
     if (!actuator_) {
         for (const auto& c : getNode()->getComponents())

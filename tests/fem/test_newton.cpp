@@ -552,6 +552,22 @@ Eigen::VectorXd followerStepResidual(const Beam& beam, const std::vector<Triangl
     return R;
 }
 
+// One implicit step of size h from rest under the pressure p on S (no other load), with
+// `iterations` Newton iterations (1: the linearized step); A stays positive definite.
+Eigen::VectorXd stepFromRestUnderPressure(const Beam& beam, const std::vector<Triangle>& surface, double p, bool withStiffness,
+                                          int iterations, double h) {
+    ImplicitEulerSettings settings;
+    settings.newtonIterations = iterations;
+    settings.residualTolerance = 1e-16;
+    ImplicitEuler euler(beam.model, settings);
+    euler.setFollowerLoad(pressureOn(surface, p, withStiffness));
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(beam.rest.size());
+    Eigen::VectorXd x = beam.rest, v = zero;
+    euler.step(x, v, zero, h);
+    EXPECT_EQ(euler.getPositiveTangentFactorizations(), 0);
+    return x;
+}
+
 // From rest under a sudden pressure, one step of a linear material (K constant, so the follower is
 // the only nonlinearity). Against the converged backward-Euler step (Newton, its residual checked
 // by hand), the linearized step with K_f in A errs by the pressure's second-order term, O(p dx^2) =
@@ -566,18 +582,10 @@ TEST(ImplicitEuler, FollowerPressureStiffnessMakesTheLinearizedStepSecondOrder) 
     const double h = 0.05;
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(beam.rest.size());
     auto stepWith = [&](double p, bool withStiffness, int iterations) {
-        ImplicitEulerSettings settings;
-        settings.newtonIterations = iterations;
-        settings.residualTolerance = 1e-13;
-        ImplicitEuler euler(beam.model, settings);
-        euler.setFollowerLoad(pressureOn(surface, p, withStiffness));
-        Eigen::VectorXd x = beam.rest, v = zero;
-        euler.step(x, v, zero, h);
-        EXPECT_EQ(euler.getPositiveTangentFactorizations(), 0);
-        return x;
+        return stepFromRestUnderPressure(beam, surface, p, withStiffness, iterations, h);
     };
     double errorWith[2], errorWithout[2];
-    const double pressures[2] = {1.0, 0.25};  // kPa  // kPa (E = 150 kPa)
+    const double pressures[2] = {1.0, 0.25};  // kPa (E = 3000 kPa)
     for (int k = 0; k < 2; ++k) {
         const double p = pressures[k];
         const Eigen::VectorXd reference = stepWith(p, true, 30);
@@ -609,14 +617,7 @@ TEST(ImplicitEuler, NewtonUnderAFollowerPressureConvergesQuadratically) {
         SCOPED_TRACE(withStiffness ? "with K_f" : "without K_f");
         std::vector<double> residuals;
         for (int iterations = 1; iterations <= 3; ++iterations) {
-            ImplicitEulerSettings settings;
-            settings.newtonIterations = iterations;
-            settings.residualTolerance = 1e-16;
-            ImplicitEuler euler(beam.model, settings);
-            euler.setFollowerLoad(pressureOn(surface, p, withStiffness));
-            Eigen::VectorXd x = beam.rest, v = zero;
-            euler.step(x, v, zero, h);
-            EXPECT_EQ(euler.getPositiveTangentFactorizations(), 0);
+            const Eigen::VectorXd x = stepFromRestUnderPressure(beam, surface, p, withStiffness, iterations, h);
             residuals.push_back(followerStepResidual(beam, surface, p, beam.rest, zero, x, h).norm());
         }
         const double rate1 = residuals[1] / residuals[0], rate2 = residuals[2] / residuals[1];
