@@ -11,14 +11,16 @@
 // Names are the components' names, or their paths when a name occurs twice among the solver's
 // actuators or effectors. Numbers are written by nlohmann::json in their shortest round-trip form
 // (they read back exactly); non-finite numbers are written as null.
+#include "core/OutputWriter.h"
 #include "constraint/JacobianAnalysis.h"
 
 namespace soro {
 
-class ConstraintMonitor : public Component {
+class ConstraintMonitor : public Component, public OutputWriter {
 public:
     Link<ConstraintSolver> solver{this, "solver", "ConstraintSolver", "The ConstraintSolver written (default: the one of this node)"};
     Attr<std::string> filename{this, "filename", "constraints.jsonl", "", "Output file (JSON Lines), relative to the run's output directory"};
+    std::vector<OutputName> getOutputNames() const override { return {{filename.get(), &filename}}; }
     Attr<int> every{this, "every", 1, "samples", "Write every N samples (the initial state is always written)", Check().atLeast(1)};
 
     void init(Scene& scene) override;

@@ -9,14 +9,16 @@
 // delta_a (mm, shortening) the solver's values at sample k; saturated 1 when ControllerTask flagged
 // the sample (a command clamped to a limit, or an actuator held at one at k), else 0. The count of
 // saturated samples is in the controller's summary line at the end of the run.
+#include "core/OutputWriter.h"
 #include "control/Controller.h"
 
 namespace soro {
 
-class ControllerMonitor : public Component {
+class ControllerMonitor : public Component, public OutputWriter {
 public:
     Link<Controller> controller{this, "controller", "Controller", "The controller written (default: the one of this node)"};
     Attr<std::string> filename{this, "filename", "control.csv", "", "Output file (CSV), relative to the run's output directory"};
+    std::vector<OutputName> getOutputNames() const override { return {{filename.get(), &filename}}; }
 
     void init(Scene& scene) override;
     std::unique_ptr<SampleTask> makeSampleTask(const RunContext& context) const override;

@@ -1,5 +1,7 @@
 #include "core/Scene.h"
 
+#include "core/OutputWriter.h"
+
 #include "core/RequiredPlugin.h"
 #include "core/XmlReader.h"
 
@@ -113,6 +115,7 @@ public:
         scene_.initializer_ = [this](Component& c) { initComponent(c); };
         for (Component* c : scene_.getComponents()) initComponent(*c);
         scene_.initializer_ = nullptr;
+        checkOutputNames();
         buildSystem();
     }
 
@@ -122,6 +125,22 @@ private:
         Component* source;
         AttributeBase* sourceAttribute;
     };
+
+    // ---- outputs: no two components write one file (core/OutputWriter.h) ----
+    void checkOutputNames() {
+        std::map<std::string, const Component*> writers;  // file (lexically normal) -> its first writer
+        for (Component* c : scene_.getComponents()) {
+            const auto* writer = dynamic_cast<const OutputWriter*>(c);
+            if (!writer) continue;
+            for (const OutputWriter::OutputName& output : writer->getOutputNames()) {
+                const auto [it, first] = writers.emplace(std::filesystem::path(output.file).lexically_normal().string(), c);
+                if (first) continue;
+                c->fail(*output.attribute, "writes '" + output.file + "', as " + it->second->describe() + " (" + it->second->getLocation().str() +
+                                               ") does: two outputs in one file would corrupt each other; give one of them another " +
+                                               output.attribute->getName());
+            }
+        }
+    }
 
     // ---- overrides: --set PATH=VALUE on the description ----
     void applyOverrides(ElementDesc& root) {

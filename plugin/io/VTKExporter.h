@@ -26,6 +26,7 @@
 //
 // Needs a MechanicalObject and a mesh (MeshTopology or MeshLoader) in its node, with the same
 // number of nodes; vonMises also needs a force field on the body, the node's on the mesh's tetrahedra.
+#include "core/OutputWriter.h"
 #include "core/Component.h"
 #include "fem/ForceField.h"
 #include "softbody/BodyForceFields.h"
@@ -56,7 +57,7 @@ private:
     std::string cells_;  // connectivity, offsets and types
 };
 
-class VTKExporter : public Component {
+class VTKExporter : public Component, public OutputWriter {
 public:
     Attr<std::string> filename{this, "filename", "", "",
                                "Base name of the files: writes BASE_000010.vtu (one per sample) and BASE.pvd, relative to the "
@@ -77,6 +78,8 @@ public:
     const std::vector<BodyForceField>& getForceFields() const { return forceFields_; }
     // The base path without extension, relative to the output directory.
     const std::string& getBaseName() const { return baseName_; }
+    // BASE.pvd and its BASE_*.vtu (after init).
+    std::vector<OutputName> getOutputNames() const override { return {{baseName_ + ".pvd", &filename}, {baseName_ + "_*.vtu", &filename}}; }
     bool hasField(const std::string& field) const;
 
 private:

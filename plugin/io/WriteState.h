@@ -21,6 +21,7 @@
 // same format (header included) to `<stem>_last_good<ext>` beside the file (state.csv:
 // state_last_good.csv); with at="end", to the file itself, as its last sample.
 #include "core/Component.h"
+#include "core/OutputWriter.h"
 #include "io/OutputFiles.h"
 
 #include <cstdio>
@@ -31,9 +32,10 @@ namespace soro {
 class MechanicalObject;
 struct RunContext;
 
-class WriteState : public Component {
+class WriteState : public Component, public OutputWriter {
 public:
     Attr<std::string> filename{this, "filename", "state.csv", "", "Output file, relative to the run's output directory"};
+    std::vector<OutputName> getOutputNames() const override { return {{filename.get(), &filename}}; }
     Attr<std::string> at{this, "at", "every", "", "When to write: every (every N samples) or end (the last sample of the run only)",
                          Check().oneOf({"every", "end"})};
     Attr<int> every{this, "every", 1, "samples", "Write every N samples (the initial state is always written); with at=\"every\"",

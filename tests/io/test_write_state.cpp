@@ -137,3 +137,17 @@ TEST(WriteState, EnergyOfASoftBodyIsAnError) {
     auto [line, column] = lineColumn(xml, "energy=");
     expectSceneError(xml, line, column, "WriteState 'out': attribute 'energy': applies to the rigid-body format only");
 }
+
+TEST(WriteState, TwoOutputsOfOneFileAreAnError) {
+    // The same file by another spelling, then by default names: the second writer is the error,
+    // pointing at its filename (or, not given, its element) and naming the first.
+    const std::string xml = sceneXml("    <WriteState name=\"a\" filename=\"out.csv\"/>\n    <WriteState name=\"b\" filename=\"./out.csv\" at=\"end\"/>\n");
+    auto [line, column] = lineColumn(xml, "filename=\"./out.csv\"");
+    const auto [firstLine, firstColumn] = lineColumn(xml, "<WriteState name=\"a\"");
+    expectSceneError(xml, line, column,
+                     "WriteState 'b': attribute 'filename': writes './out.csv', as WriteState 'a' (bad.xml:" + std::to_string(firstLine) + ":" +
+                         std::to_string(firstColumn) + ") does: two outputs in one file would corrupt each other; give one of them another filename");
+    const std::string defaults = sceneXml("    <WriteState name=\"a\"/>\n    <WriteState name=\"b\" at=\"end\"/>\n");
+    const auto [bLine, bColumn] = lineColumn(defaults, "<WriteState name=\"b\"");
+    expectSceneError(defaults, bLine, bColumn, "WriteState 'b': attribute 'filename': writes 'state.csv', as WriteState 'a'");
+}
