@@ -145,6 +145,38 @@ public:
         if (reuse_) reuse_->dropFactor();  // a held factor has not the new inertia
     }
     void setHold(bool hold) override { hold_ = hold; }
+    void setStiffnessScale(const fem::ForceField& field, double scale) override {
+        requireQuasiStatic("a stiffness scale");
+        quasiStatic_->setStiffnessScale(field, scale);
+    }
+    void setEffectorLoad(const Eigen::VectorXd& rows) override {
+        requireQuasiStatic("an effector load");
+        if (rows.size() != component_.getEffectorRowCount())
+            throw std::invalid_argument(component_.describe() + ": an effector load of " + std::to_string(rows.size()) + " rows for " +
+                                        std::to_string(component_.getEffectorRowCount()) + " effector rows");
+        pendingEffectorLoad_ = rows;  // mapped at the next sample's x_k
+    }
+    Eigen::MatrixXd calcParameterSensitivity(const std::vector<const fem::ForceField*>& fields, bool effectorLoads) override {
+        requireQuasiStatic("a parameter sensitivity");
+        if (lastX_.size() == 0) throw std::runtime_error(component_.describe() + ": a parameter sensitivity before the first sample");
+        const Eigen::Index p = static_cast<Eigen::Index>(fields.size());
+        const Eigen::MatrixXd He = effectorLoads ? step_.calcEffectorRows(lastX_) : Eigen::MatrixXd();
+        Eigen::MatrixXd B(lastX_.size(), p + He.rows());
+        Eigen::VectorXd f;
+        for (Eigen::Index j = 0; j < p; ++j) {
+            quasiStatic_->calcUnitScaleForce(*fields[static_cast<size_t>(j)], lastX_, f);
+            B.col(j) = f;
+        }
+        if (He.rows() > 0) {
+            B.rightCols(He.rows()) = He.transpose();
+            for (Eigen::Index j = p; j < B.cols(); ++j) {
+                Eigen::VectorXd column = B.col(j);
+                quasiStatic_->zeroFixed(column);
+                B.col(j) = column;
+            }
+        }
+        return step_.calcSensitivity(stepper_->updLastFactor(), lastX_, lastLambda_, B);
+    }
 
     void atSample(const SampleInfo& sample, SimTK::State& state) override {
         if (hold_ && sample.index > 0) return;
@@ -164,6 +196,10 @@ public:
         space.refactored = false;
         space.complianceError = std::numeric_limits<double>::quiet_NaN();
         step_.setSampleIndex(sample.index);
+        if (pendingEffectorLoad_.size()) {
+            step_.setEffectorLoad(pendingEffectorLoad_, x);
+            pendingEffectorLoad_.resize(0);
+        }
         const Clock::time_point start = Clock::now();
         double checkMs = 0;
 
@@ -214,6 +250,10 @@ public:
         }
         constraints.lambda = lambda;
         constraints.deltaA = space.deltaA;
+        if (quasiStatic_) {
+            lastX_ = x;
+            lastLambda_ = lambda;
+        }
         space.timing.total = msSince(start) - checkMs;
         if (sample.index > 0) warnOfCollapsedSegments(x, lambda, sample);
     }
@@ -307,6 +347,13 @@ private:
         return report;
     }
     bool quiet_ = false;
+    void requireQuasiStatic(const char* what) const {
+        if (!quasiStatic_)
+            throw std::runtime_error(component_.describe() + ": " + what + " needs a quasi-static observer (StaticSolver), not " +
+                                     component_.getSolver().describe());
+    }
+    Eigen::VectorXd lastX_, lastLambda_;  // quasi-static: the equilibrium of the last sample
+    Eigen::VectorXd pendingEffectorLoad_;  // setEffectorLoad's rows, not yet mapped (empty: none)
 
     // Dynamic: per substep (one unless the solver sub-steps), an implicit step with the current
     // tensions held, W with that step's A, the actuation, the correction in A (Eq. 9), so the

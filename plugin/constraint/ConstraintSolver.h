@@ -154,6 +154,17 @@ public:
     // space as they are: a quasi-static observer sampled at a controller's period, longer than
     // the scene's dt (control/Controller.h). Commands set meanwhile wait for the next solve.
     virtual void setHold(bool hold) = 0;
+
+    // A model that corrects itself (control/AdaptiveObserver.h), quasi-static bodies only (others
+    // throw std::runtime_error naming the solver): from the next sample on, the stiffness of one
+    // of the body's force fields times `scale` (E -> scale E), and a constant load on the effector
+    // rows (e, mN; ConstraintStep::setEffectorLoad).
+    virtual void setStiffnessScale(const fem::ForceField& field, double scale) = 0;
+    virtual void setEffectorLoad(const Eigen::VectorXd& rows) = 0;
+    // d delta_e / d theta at the equilibrium of the last sample (ConstraintStep::calcSensitivity,
+    // with the last factor held): one column per field in `fields` (d/d scale, mm), then, with
+    // effectorLoads, one per effector row's load (mm/mN). e x (fields + e).
+    virtual Eigen::MatrixXd calcParameterSensitivity(const std::vector<const fem::ForceField*>& fields, bool effectorLoads) = 0;
 };
 
 }  // namespace soro

@@ -5,6 +5,8 @@
 #include "softbody/MechanicalObject.h"
 #include "solver/SoftBodySolver.h"
 
+#include <Eigen/Cholesky>
+
 #include <cmath>
 
 namespace soro {
@@ -28,8 +30,47 @@ ConstraintStep::ConstraintStep(const ConstraintSolver& component) : component_(c
 }
 
 Eigen::VectorXd ConstraintStep::calcExternalForce() const {
-    const Eigen::VectorXd& fixed = component_.getSolver().getExternalForce();
-    return externalLoad_.size() ? Eigen::VectorXd(fixed + externalLoad_) : fixed;
+    Eigen::VectorXd f = component_.getSolver().getExternalForce();
+    if (externalLoad_.size()) f += externalLoad_;
+    if (effectorLoad_.size()) f += effectorLoad_;
+    return f;
+}
+
+void ConstraintStep::setEffectorLoad(const Eigen::VectorXd& rows, const Eigen::VectorXd& x) {
+    if (rows.size() != effectorRows_)
+        throw std::invalid_argument(component_.describe() + ": an effector load of " + std::to_string(rows.size()) + " rows for " +
+                                    std::to_string(effectorRows_) + " effector rows");
+    effectorLoad_ = calcEffectorRows(x).transpose() * rows;
+}
+
+Eigen::MatrixXd ConstraintStep::calcSensitivity(fem::CholmodSolver& factor, const Eigen::VectorXd& x, const Eigen::VectorXd& lambda,
+                                                const Eigen::MatrixXd& B) const {
+    const Eigen::MatrixXd Ha = calcActuatorRows(x), He = calcEffectorRows(x);
+    Eigen::MatrixXd J, G;
+    calcGeometricStiffness(x, lambda, J, G);
+    const fem::Compliance compliance = fem::calcCompliance(factor, Ha, He, nullptr, J, G);
+    Eigen::MatrixXd U(B.rows(), B.cols());
+    for (Eigen::Index j = 0; j < B.cols(); ++j) U.col(j) = compliance.solve(factor, B.col(j));
+    Eigen::MatrixXd dy = He * U;
+    // The held cables: their length does not change, their tension does.
+    std::vector<Eigen::Index> held;
+    const auto& actuators = component_.getActuators();
+    for (size_t i = 0; i < actuators.size(); ++i) {
+        const Eigen::Index k = static_cast<Eigen::Index>(i);
+        const fem::ActuatorLimits& limits = limits_[i];
+        if (commands_[i].kind == ActuatorCommand::Kind::Displacement && lambda[k] > limits.minForce && lambda[k] < limits.maxForce)
+            held.push_back(k);
+    }
+    if (held.empty()) return dy;
+    const Eigen::Index h = static_cast<Eigen::Index>(held.size());
+    Eigen::MatrixXd Whh(h, h), Weh(He.rows(), h), HhU(h, B.cols());
+    for (Eigen::Index r = 0; r < h; ++r) {
+        for (Eigen::Index c = 0; c < h; ++c) Whh(r, c) = compliance.Waa(held[r], held[c]);
+        Weh.col(r) = compliance.Wea.col(held[r]);
+        HhU.row(r) = Ha.row(held[r]) * U;
+    }
+    dy -= Weh * Whh.ldlt().solve(HhU);
+    return dy;
 }
 
 void ConstraintStep::setExternalLoad(const Eigen::VectorXd& f) {

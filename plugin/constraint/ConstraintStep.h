@@ -52,6 +52,20 @@ public:
     // f_ext of the solver (gravity, constant loads) plus the run's external load, if any.
     Eigen::VectorXd calcExternalForce() const;
     void setExternalLoad(const Eigen::VectorXd& f);
+    // A constant load on the effector rows (e, mN; a force along each row's direction on its
+    // point), added to f_ext as H_e(x)^T f from the next sample on (an adaptive observer's
+    // estimate of an unmodelled weight: control/AdaptiveObserver.h).
+    void setEffectorLoad(const Eigen::VectorXd& rows, const Eigen::VectorXd& x);
+
+    // The sensitivity of the effector rows to model parameters at the equilibrium (x, lambda),
+    // the columns of B (3n x p) being the parameters' generalized forces dr/dtheta (r = f_ext +
+    // f(x) + H_a^T lambda): with the factor of K held (the last one of the sample), the cables'
+    // geometric stiffness by Woodbury, the lengths of the held cables (a displacement target met
+    // with the tension inside its bounds, as a servo holds them) fixed and the other tensions fixed,
+    //   U = K^-1 B,  dlambda_H = -W_HH^-1 H_H U,  d delta_e / d theta = H_e U + W_eH dlambda_H
+    // (one solve per parameter). Returns e x p (mm per unit of each parameter).
+    Eigen::MatrixXd calcSensitivity(fem::CholmodSolver& factor, const Eigen::VectorXd& x, const Eigen::VectorXd& lambda,
+                                    const Eigen::MatrixXd& B) const;
 
     // Rows and values at body positions x (3n): H_a (m x 3n), H_e (e x 3n), delta_a = L0 - L(x)
     // (m, mm), delta_e (e, mm), cable lengths (m, mm); the goals of the effector rows (e, mm).
@@ -104,6 +118,7 @@ private:
     int effectorRows_ = 0;
     long sampleIndex_ = 0;
     Eigen::VectorXd externalLoad_;  // setExternalLoad (3n, mN); empty: none
+    Eigen::VectorXd effectorLoad_;  // setEffectorLoad as a nodal load H_e^T f (3n, mN); empty: none
     bool hasSparseStiffness_ = false;       // an actuator with a sparse stiffness (a cavity)
     Eigen::VectorXd sparseX_, sparseLambda_;  // where the last factor took it in (empty: not in it)
     mutable fem::NodeBlockCache sparseStiffnessSlots_;  // addSparseStiffness's slots (a workspace)

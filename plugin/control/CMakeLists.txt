@@ -1,5 +1,6 @@
 target_sources(soro PRIVATE
   ActuatorSchedule.cpp
+  AdaptiveObserver.cpp
   CircleTrajectory.cpp
   Controller.cpp
   ControllerMonitor.cpp
@@ -8,6 +9,7 @@ target_sources(soro PRIVATE
   ObserverClosedLoopController.cpp
   ObserverController.cpp
   OpenLoopController.cpp
+  ParameterEstimator.cpp
   PythonController.cpp
   RigidBallDisturbance.cpp
   ServoCablePlant.cpp

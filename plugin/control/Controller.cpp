@@ -31,6 +31,14 @@ void Controller::init(Scene& scene) {
     solver_ = &findConstraintSolver(*this, solver, solver.get());
     if (sensor.get()) scene.requireInitialized(*sensor.get());
     if (plant.get()) scene.requireInitialized(*plant.get());
+    if (AdaptiveObserver* a = estimator.get()) {
+        scene.requireInitialized(*a);
+        if (&a->getSolver() != solver_)
+            fail(estimator, a->describe() + " corrects " + a->getSolver().describe() + ", but this controller's observer is " + solver_->describe());
+        if (!sensor.get())
+            fail(estimator, "an adaptive observer learns from measurements: set the controller's 'sensor' (without one the "
+                            "measurement is the observer itself)");
+    }
 }
 
 void Controller::addToSystem(SystemBuilder&) {
@@ -119,7 +127,8 @@ ControllerTask::ControllerTask(const Controller& component, const RunContext& co
       context_(context),
       law_(component.makeLaw()),
       measurement_(component.makeMeasurementSource(context)),
-      plant_(component.plant.get() ? component.plant->makeCommandSink(context) : nullptr) {}
+      plant_(component.plant.get() ? component.plant->makeCommandSink(context) : nullptr),
+      estimator_(component.estimator.get() ? component.estimator->makeRun() : nullptr) {}
 
 void ControllerTask::addToStart(const Eigen::VectorXd& rows) {
     if (startCount_++ == 0) startSum_ = rows;
@@ -165,6 +174,10 @@ void ControllerTask::atSample(const SampleInfo& sample, SimTK::State&) {
                                  " rows, the effectors " + std::to_string(space.deltaE.size()));
     out.errorNorm = (out.measured - out.goal).norm();
 
+    // The adaptive observer: the model corrected from y_k, for the next sample (the law below
+    // uses the model of sample k).
+    if (estimator_) out.estimate = estimator_->update(measured.rows, space, *solverTask_);
+
     // The law's commands for sample k+1.
     const ControlContext context{sample.index, sample.time, component_.getSamplingPeriod(), measured, out.goal, space, limits};
     out.commands.assign(m, ActuatorCommand{ActuatorCommand::Kind::HoldForce, 0});
@@ -198,7 +211,6 @@ void ControllerTask::atSample(const SampleInfo& sample, SimTK::State&) {
             c.value = value;
         }
         out.saturated = out.saturated || out.clamped[i] || (i < static_cast<int>(space.saturated.size()) && space.saturated[i]);
-        solverTask_->setCommand(i, c);
     }
     out.saturated = out.saturated || law_->wereCommandsLimited();
 
@@ -220,6 +232,9 @@ void ControllerTask::atSample(const SampleInfo& sample, SimTK::State&) {
         }
         plant_->send({sample.index, sample.time, out.plantCommands, space.deltaA});
     }
+    // The observer: the commands, or with an adaptive observer and servos the servos' targets.
+    const bool likeTheServos = estimator_ && plant_ && !component_.plant->acceptsForces();
+    for (int i = 0; i < m; ++i) solverTask_->setCommand(i, likeTheServos ? out.plantCommands[i] : out.commands[i]);
 
     // Statistics.
     if (statistics_.samples == 0) statistics_.firstError = out.errorNorm;

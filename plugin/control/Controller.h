@@ -30,6 +30,7 @@
 //      that take displacements only; statistics; a one-line summary when the run ends.
 #include "constraint/ConstraintSolver.h"
 #include "constraint/ConstraintSpace.h"
+#include "control/AdaptiveObserver.h"
 #include "control/Goal.h"
 #include "control/RobotInterface.h"
 #include "core/Component.h"
@@ -98,6 +99,11 @@ public:
     Link<ActuatorDriver> plant{this, "plant", "ActuatorDriver",
                                "Where the commands go besides the observer: a ServoCablePlant (or a real robot's driver), one "
                                "command per cable (default: none, the observer is the plant)"};
+    Link<AdaptiveObserver> estimator{this, "estimator", "AdaptiveObserver",
+                                     "An AdaptiveObserver that corrects the observer's model from the measurements at every control "
+                                     "sample (default: none, the model is fixed). With a servo-driven plant, the observer's cables "
+                                     "then take the plant's displacement targets (Eq. 8) in force mode too, so that the model is "
+                                     "driven as the robot is"};
 
     Attr<double> period{this, "period", 0.0, "s",
                         "Sampling period T of the controller and its (quasi-static) observer: an integer multiple of the "
@@ -150,6 +156,7 @@ struct ControlSample {
     std::vector<bool> clamped;             // per actuator: the law's command was clamped to a limit
     bool saturated = false;                // a command clamped, or the solver held an actuator at a limit at k
     double lawMicroseconds = 0;            // wall time of the law's calcCommands (soro bench control)
+    std::optional<ParameterUpdate> estimate;  // with an estimator: its update at this sample (the model of the next one)
 };
 
 struct ControlStatistics {
@@ -186,6 +193,7 @@ private:
     std::unique_ptr<ControlLaw> law_;
     std::unique_ptr<MeasurementSource> measurement_;
     std::unique_ptr<CommandSink> plant_;  // nullptr without a plant
+    std::unique_ptr<AdaptiveObserver::Run> estimator_;  // nullptr without an estimator
     std::vector<ControlSample> history_;
     ControlStatistics statistics_;
     std::optional<Eigen::VectorXd> goalOverride_;

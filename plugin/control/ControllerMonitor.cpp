@@ -57,7 +57,14 @@ public:
         for (const std::string& r : rows_) header += "," + r + ".measured," + r + ".desired";
         header += ",error_norm";
         for (const std::string& a : actuators_) header += "," + a + ".lambda," + a + ".delta_a";
-        file_.write(header + ",saturated\n");
+        header += ",saturated";
+        // With an adaptive observer: each parameter's estimate and standard deviation after the
+        // update, whether it is at a bound, the directions the data excited and the innovation.
+        if (const AdaptiveObserver* a = component.getController().estimator.get()) {
+            for (const std::string& p : a->getParameterNames()) header += "," + p + "," + p + ".sigma," + p + ".at_bound";
+            header += ",estimate.excited_directions,estimate.innovation_norm,estimate.normalized_innovation,estimate.outlier";
+        }
+        file_.write(header + "\n");
     }
     Phase getPhase() const override { return Phase::Output; }
 
@@ -89,8 +96,19 @@ public:
             appendNumber(row, space.lambda[i]);
             appendNumber(row, space.deltaA[i]);
         }
-        row += s.saturated ? ",1\n" : ",0\n";
-        file_.write(row);
+        row += s.saturated ? ",1" : ",0";
+        if (const std::optional<ParameterUpdate>& e = s.estimate) {
+            for (Eigen::Index i = 0; i < e->theta.size(); ++i) {
+                appendNumber(row, e->theta[i]);
+                appendNumber(row, e->sigma[i]);
+                row += e->atBound[static_cast<size_t>(i)] ? ",1" : ",0";
+            }
+            row += "," + std::to_string(e->excitedDirections);
+            appendNumber(row, e->innovation.norm());
+            appendNumber(row, e->normalizedInnovation);
+            row += e->outlier ? ",1" : ",0";
+        }
+        file_.write(row + "\n");
     }
 
     void finish(const SampleInfo&, const SimTK::State&) override { file_.close(); }

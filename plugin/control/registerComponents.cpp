@@ -1,6 +1,7 @@
 #include "control/registerComponents.h"
 
 #include "control/ActuatorSchedule.h"
+#include "control/AdaptiveObserver.h"
 #include "control/CircleTrajectory.h"
 #include "control/ControllerMonitor.h"
 #include "control/EffectorGoal.h"
@@ -21,6 +22,8 @@ void registerControlComponents(Registry& r) {
     r.add<OpenLoopController>("OpenLoopController", "The same law with y from the observer model instead of the measurement (footnote 4)");
     r.add<PythonController>("PythonController",
                             "A control law written in Python: a soro.ControlLaw subclass from a file, compute(ctx) at every control sample");
+    r.add<AdaptiveObserver>("AdaptiveObserver",
+                            "Corrects the observer's FEM model from the measurements while it controls: stiffness scales and an effector load by recursive least squares on the model's sensitivities");
     r.add<ActuatorSchedule>("ActuatorSchedule", "An actuator's command (force or displacement: tension, pressure, shortening, volume growth) piecewise linear in time");
     r.add<EffectorGoal>("EffectorGoal", "A fixed goal position per effector point");
     r.add<CircleTrajectory>("CircleTrajectory", "A goal moving on a circle: center + radius (cos, sin) of 2 pi t / period");

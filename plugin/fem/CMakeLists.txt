@@ -12,6 +12,7 @@ soro_numerics_library(soro_fem
   SparseAssembler.cpp
   CholmodSolver.cpp
   CholmodOpenMP.cpp
+  ScaledForceField.cpp
   SoftBodyModel.cpp
   StaticNewton.cpp
   ImplicitEuler.cpp

@@ -88,6 +88,8 @@ public:
     // Factorizations that fell back to the positive tangent approximation (the exact one was indefinite).
     int getPositiveTangentFactorizations() const { return positiveTangentFactorizations_; }
     const SoftBodyModel& getModel() const { return model_; }
+    // The model changed (a stiffness scale): the last equilibrium is no longer one.
+    void forgetLastSolution() { lastSolution_.resize(0); }
 
 private:
     class System;

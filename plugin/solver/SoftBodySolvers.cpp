@@ -3,6 +3,7 @@
 #include "core/Sample.h"
 #include "core/Scene.h"
 #include "fem/ImplicitEuler.h"
+#include "fem/ScaledForceField.h"
 #include "fem/StaticNewton.h"
 #include "softbody/MechanicalObject.h"
 #include "solver/EulerImplicitSolver.h"
@@ -12,11 +13,22 @@ namespace soro {
 
 namespace {
 
-// Quasi-static: Newton to equilibrium; the operator is K at the equilibrium reached.
+// Quasi-static: Newton to equilibrium; the operator is K at the equilibrium reached. The stepper
+// solves its own copy of the body's model whose force fields are wrapped with a stiffness scale
+// (1 unless setStiffnessScale changes it during the run).
 class StaticStepper : public QuasiStaticStepper {
 public:
-    explicit StaticStepper(const StaticSolver& solver) : solver_(solver), newton_(solver.getModel(), settingsOf(solver)) {
+    explicit StaticStepper(const StaticSolver& solver) : solver_(solver), model_(scaledCopy(solver.getModel(), scaled_)), newton_(model_, settingsOf(solver)) {
         fem::setBlasThreads(solver.getBlasThreads());
+    }
+    void setStiffnessScale(const fem::ForceField& field, double scale) override {
+        findScaled(field).setScale(scale);
+        newton_.forgetLastSolution();
+    }
+    void calcUnitScaleForce(const fem::ForceField& field, const Eigen::VectorXd& x, Eigen::VectorXd& f) const override {
+        f = Eigen::VectorXd::Zero(x.size());
+        findScaled(field).getField().addForce(x, f);
+        model_.zeroFixed(f);
     }
     void freeMotion(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& load) override {
         try {
@@ -82,7 +94,23 @@ private:
         settings.minLoadPiece = s.minLoadPiece.get();
         return settings;
     }
+    // The model with each force field wrapped (into `scaled`).
+    static fem::SoftBodyModel scaledCopy(const fem::SoftBodyModel& model, std::vector<std::unique_ptr<fem::ScaledForceField>>& scaled) {
+        fem::SoftBodyModel copy = model;
+        for (const fem::ForceField*& field : copy.forceFields) {
+            scaled.push_back(std::make_unique<fem::ScaledForceField>(*field));
+            field = scaled.back().get();
+        }
+        return copy;
+    }
+    fem::ScaledForceField& findScaled(const fem::ForceField& field) const {
+        for (const auto& s : scaled_)
+            if (&s->getField() == &field) return *s;
+        throw std::invalid_argument(solver_.describe() + ": the force field to scale is not one of its body's");
+    }
     const StaticSolver& solver_;
+    std::vector<std::unique_ptr<fem::ScaledForceField>> scaled_;  // declared before model_, which points into it
+    fem::SoftBodyModel model_;
     fem::StaticNewton newton_;
 };
 

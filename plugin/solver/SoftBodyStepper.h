@@ -68,6 +68,12 @@ public:
     // cavities' sparse stiffness; empty: none).
     virtual fem::StabilityReport calcStability(const Eigen::VectorXd& x, const Eigen::MatrixXd& held, const Eigen::MatrixXd& U,
                                                const Eigen::VectorXd& d, const std::function<void(fem::SparseAssembler&)>& addExtra) = 0;
+    // The stiffness of one of the body's force fields (one of SoftBodyModel::forceFields) times
+    // `scale` from the next residual or factorization on (E -> scale E; fem/ScaledForceField.h).
+    // Throws std::invalid_argument for a field of another body.
+    virtual void setStiffnessScale(const fem::ForceField& field, double scale) = 0;
+    // f = that field's force at x at scale 1 (fixed DOFs zeroed, 3n, mN): d r / d scale.
+    virtual void calcUnitScaleForce(const fem::ForceField& field, const Eigen::VectorXd& x, Eigen::VectorXd& f) const = 0;
     QuasiStaticStepper* asQuasiStatic() override { return this; }
     DynamicStepper* asDynamic() override { return nullptr; }
 };
