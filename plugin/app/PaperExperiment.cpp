@@ -23,8 +23,9 @@ namespace soro::app {
 
 namespace {
 
-// The six experiments of Table I: scene, time of control (after the scene's controller
-// startTime, while the robot settles), the paper's average error (mm).
+// The six experiments of Table I, then soro's adaptive variants (the controller's model corrected
+// online, control/AdaptiveObserver.h; no paper figure): scene, time of control (after the
+// scene's controller startTime, while the robot settles), the paper's average error (mm, NaN: none).
 struct Experiment {
     const char* name;
     double controlDuration;  // s: the paper's 8 s of positioning, one period 2 pi 5 s of tracking
@@ -33,7 +34,11 @@ struct Experiment {
 constexpr double kTrackingPeriod = 31.41592653589793;  // 2 pi 5 s
 const Experiment kExperiments[] = {
     {"cpc", 8, 2.46},  {"opc", 8, 12.20}, {"cpcd", 8, 3.23}, {"opcd", 8, 15.84}, {"ctc", kTrackingPeriod, 1.94}, {"otc", kTrackingPeriod, 13.13},
+    {"acpc", 8, NAN},  {"aopc", 8, NAN},  {"acpcd", 8, NAN}, {"aopcd", 8, NAN},
 };
+// The error below which a positioning run counts as arrived (mm, true error: 3 sigma of the
+// sensor's noise on one axis).
+constexpr double kArrived = 0.3;
 
 // One control sample as recorded.
 struct Row {
@@ -41,12 +46,16 @@ struct Row {
     Eigen::VectorXd measured, goal, truth, lambda, deltaA, servoDeltaA;
     double error = 0, trueError = 0;
     bool saturated = false;
+    Eigen::VectorXd estimate;  // an adaptive observer's parameters after this sample (empty: none)
 };
 
 struct Outcome {
     std::string name, error;  // error: empty when it ran
     double mu = 0, average = 0, trueAverage = 0, final = 0, max = 0, lastTwoSeconds = 0, paperAverage = 0;
     long saturated = 0, samples = 0;
+    long samplesToArrive = -1;  // control samples until the true error is below kArrived (-1: never)
+    std::vector<std::string> parameterNames;  // an adaptive observer's (empty: none)
+    Eigen::VectorXd finalEstimate;
     double wallSeconds = 0;
     std::string viewer;  // the viewer page's line, or why there is none
 };
@@ -69,6 +78,7 @@ Outcome runOne(const Experiment& experiment, const ExperimentOptions& options) {
         if (!controller || !observer || !plant)
             throw std::runtime_error(scenePath.string() + ": expected Control/controller, Observer/constraints and Plant/constraints");
         if (const auto* o = dynamic_cast<const ObserverController*>(controller)) out.mu = o->mu.get();
+        if (const AdaptiveObserver* a = controller->estimator.get()) out.parameterNames = a->getParameterNames();
         Simulation simulation(*scene);
         std::vector<Row> rows;
         RunOptions run;
@@ -92,6 +102,7 @@ Outcome runOne(const Experiment& experiment, const ExperimentOptions& options) {
             row.deltaA = observerTask->getConstraintSpace().deltaA;
             row.servoDeltaA = plantTask->getConstraintSpace().deltaA;
             row.saturated = c.saturated;
+            if (c.estimate) row.estimate = c.estimate->theta;
             rows.push_back(std::move(row));
         };
         // The viewer's recording, in the run's directory; its page beside the figures.
@@ -133,7 +144,9 @@ Outcome runOne(const Experiment& experiment, const ExperimentOptions& options) {
         for (const Actuator* a : observer->getActuators()) cables.push_back(a->getName());
         std::string text = "time,control_time,measured_x,measured_y,measured_z,desired_x,desired_y,desired_z,error_norm,true_x,true_y,true_z,true_error_norm";
         for (const std::string& c : cables) text += "," + c + ".lambda," + c + ".delta_a," + c + ".servo_delta_a";
-        text += ",saturated\n";
+        text += ",saturated";
+        for (const std::string& p : out.parameterNames) text += "," + p;
+        text += "\n";
         const double start = rows.front().time;
         for (const Row& r : rows) {
             std::string line;
@@ -150,7 +163,9 @@ Outcome runOne(const Experiment& experiment, const ExperimentOptions& options) {
                 appendNumber(line, r.deltaA[k]);
                 appendNumber(line, r.servoDeltaA[k]);
             }
-            text += line + (r.saturated ? ",1\n" : ",0\n");
+            line += r.saturated ? ",1" : ",0";
+            for (Eigen::Index i = 0; i < r.estimate.size(); ++i) appendNumber(line, r.estimate[i]);
+            text += line + "\n";
         }
         const std::filesystem::path csv = std::filesystem::path(options.outputDirectory) / (out.name + ".csv");
         std::ofstream file(csv);
@@ -175,6 +190,9 @@ Outcome runOne(const Experiment& experiment, const ExperimentOptions& options) {
         out.trueAverage /= static_cast<double>(rows.size());
         out.lastTwoSeconds /= static_cast<double>(std::max(1L, lastCount));
         out.final = rows.back().error;
+        for (size_t i = 0; i < rows.size() && out.samplesToArrive < 0; ++i)
+            if (rows[i].trueError < kArrived) out.samplesToArrive = static_cast<long>(i);
+        out.finalEstimate = rows.back().estimate;
     } catch (const SceneError& e) {
         std::string text;
         for (const auto& d : e.diagnostics()) text += (text.empty() ? "" : "; ") + d.str();
@@ -208,7 +226,7 @@ void writeTables(const std::vector<Outcome>& outcomes, const std::filesystem::pa
        << "Errors in mm over the control samples (T = 30 ms); measured = motion capture (sigma 0.1 mm), "
           "true = the plant's effector without noise.\n\n"
        << "| experiment | mu | average (measured) | average (true) | final | max | last 2 s (measured) | saturated samples | "
-          "samples | paper's average |\n|---|---|---|---|---|---|---|---|---|---|\n";
+          "samples | samples to 0.3 mm (true) | paper's average | adaptive observer's final estimate |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const Outcome& o : outcomes) {
         if (!o.error.empty()) {
             md << "| " << o.name << " | failed: " << o.error << " ||||||||\n";
@@ -216,10 +234,17 @@ void writeTables(const std::vector<Outcome>& outcomes, const std::filesystem::pa
         }
         md << "| " << o.name << " | " << o.mu << " | " << figure(o.average) << " | " << figure(o.trueAverage) << " | " << figure(o.final) << " | "
            << figure(o.max) << " | " << figure(o.lastTwoSeconds) << " | " << o.saturated << " | " << o.samples << " | "
-           << figure(o.paperAverage, 2) << " |\n";
+           << (o.samplesToArrive < 0 ? std::string("never") : std::to_string(o.samplesToArrive)) << " | "
+           << (std::isnan(o.paperAverage) ? std::string("") : figure(o.paperAverage, 2)) << " | ";
+        for (Eigen::Index i = 0; i < o.finalEstimate.size(); ++i)
+        {
+            const std::string& name = o.parameterNames[static_cast<size_t>(i)];
+            md << (i ? ", " : "") << name << " " << figure(o.finalEstimate[i], name.rfind("stiffness_", 0) == 0 ? 3 : 1);  // scale; mN
+        }
+        md << " |\n";
     }
     md << "\nOpen loop / closed loop, average measured error:";
-    const std::pair<const char*, const char*> pairs[] = {{"cpc", "opc"}, {"cpcd", "opcd"}, {"ctc", "otc"}};
+    const std::pair<const char*, const char*> pairs[] = {{"cpc", "opc"}, {"cpcd", "opcd"}, {"ctc", "otc"}, {"acpc", "aopc"}, {"acpcd", "aopcd"}};
     for (const auto& [closed, open] : pairs) {
         const Outcome *c = nullptr, *o = nullptr;
         for (const Outcome& x : outcomes)
@@ -239,7 +264,7 @@ int runPaperExperiments(const ExperimentOptions& options) {
             selected.push_back(&e);
     for (const std::string& name : options.only)
         if (std::none_of(std::begin(kExperiments), std::end(kExperiments), [&](const Experiment& e) { return name == e.name; })) {
-            std::cerr << "soro: error: --only: unknown experiment '" << name << "' (cpc, opc, cpcd, opcd, ctc, otc)\n";
+            std::cerr << "soro: error: --only: unknown experiment '" << name << "' (cpc, opc, cpcd, opcd, ctc, otc, acpc, aopc, acpcd, aopcd)\n";
             return 2;
         }
     std::filesystem::create_directories(options.outputDirectory);
@@ -255,8 +280,9 @@ int runPaperExperiments(const ExperimentOptions& options) {
             std::lock_guard<std::mutex> lock(printing);
             const Outcome& o = outcomes[i];
             if (o.error.empty())
-                std::fprintf(stderr, "soro: experiment %s: average error %.3f mm (paper %.2f), last 2 s %.3f mm, %ld saturated samples, %.0f s%s%s\n",
-                             o.name.c_str(), o.average, o.paperAverage, o.lastTwoSeconds, o.saturated, o.wallSeconds,
+                std::fprintf(stderr, "soro: experiment %s: average error %.3f mm%s, last 2 s %.3f mm, %ld saturated samples, %.0f s%s%s\n",
+                             o.name.c_str(), o.average, std::isnan(o.paperAverage) ? "" : (" (paper " + figure(o.paperAverage, 2) + ")").c_str(),
+                             o.lastTwoSeconds, o.saturated, o.wallSeconds,
                              o.viewer.empty() ? "" : "; viewer ", o.viewer.c_str());
             else
                 std::fprintf(stderr, "soro: experiment %s failed: %s\n", o.name.c_str(), o.error.c_str());

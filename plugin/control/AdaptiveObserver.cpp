@@ -5,6 +5,7 @@
 #include "constraint/PositionEffector.h"
 #include "core/Scene.h"
 #include "softbody/SoftBodyParts.h"
+#include "solver/SoftBodySolver.h"
 #include "solver/StaticSolver.h"
 
 #include <stdexcept>
@@ -69,6 +70,16 @@ ParameterEstimatorSettings AdaptiveObserver::makeSettings() const {
 }
 
 std::unique_ptr<AdaptiveObserver::Run> AdaptiveObserver::makeRun() const { return std::make_unique<Run>(*this); }
+
+void AdaptiveObserver::Run::begin(ConstraintSolverTask& observer) const {
+    const Vec3 g = component_.gravity.get();
+    if (g.isZero()) return;
+    const fem::SoftBodyModel& model = component_.getSolver().getSolver().getModel();
+    if (!model.hasMass()) throw std::runtime_error(component_.describe() + ": attribute 'gravity': the observer's body has no mass");
+    Eigen::VectorXd weight(model.size());
+    for (int i = 0; i < model.size(); ++i) weight[i] = model.lumpedMass[i] * g[i % 3];  // kg mm/s^2 = mN
+    observer.setExternalLoad(weight);
+}
 
 ParameterUpdate AdaptiveObserver::Run::update(const Eigen::VectorXd& measured, const ConstraintSpace& space, ConstraintSolverTask& observer) {
     try {

@@ -13,6 +13,8 @@
 // W_ea, W_aa and J follow it. Every update goes into the controller's history (ControlSample::
 // estimate) and the ControllerMonitor's columns.
 //
+// Known load: `gravity` adds the weight of the observer's masses to its model (from the run's first
+// sample; the paper's observer has none: it does not know the weight).
 // Identifiability: with cables held at their lengths (servos), the configuration depends on the
 // loads divided by the stiffness only; a stiffness scale is determined only by a load the model
 // knows (gravity on its known mass). The excitation test of the estimator leaves directions the
@@ -38,6 +40,10 @@ class ForceField;
 class AdaptiveObserver : public Component {
 public:
     Link<ConstraintSolver> solver{this, "solver", "ConstraintSolver", "The observer's ConstraintSolver (default: the one of this node)"};
+    Attr<Vec3> gravity{this, "gravity", Vec3(0, 0, 0), "mm/s^2",
+                       "The robot's weight as the model knows it: gravity on the observer's masses, added to its model "
+                       "from the run's first sample on (for an observer whose node has no gravity, as the paper's; 0: none). "
+                       "With servo-held cables a stiffness scale is determined only through a load the model knows"};
     Attr<std::vector<std::string>> stiffness{this, "stiffness", {}, "",
                                              "Paths of the force fields (TetrahedronFEMForceField, ...) of the observer's body whose "
                                              "stiffness scale s is estimated (E -> s E), one parameter each, as links without the '@' "
@@ -89,6 +95,8 @@ private:
 class AdaptiveObserver::Run {
 public:
     explicit Run(const AdaptiveObserver& component) : component_(component), estimator_(component.makeSettings()) {}
+    // At the run's first sample: the known weight (gravity) on the observer.
+    void begin(ConstraintSolverTask& observer) const;
     // At control sample k: one update from the measured rows and the observer's space and task;
     // the new estimate is set on the observer for its next sample. Throws std::runtime_error
     // naming the component.

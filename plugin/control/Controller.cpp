@@ -139,6 +139,7 @@ void ControllerTask::atSample(const SampleInfo& sample, SimTK::State&) {
     if (!solverTask_) {
         solverTask_ = dynamic_cast<ConstraintSolverTask*>(context_.findTask(component_.getSolver()));
         if (!solverTask_) throw std::runtime_error(component_.describe() + ": " + component_.getSolver().describe() + " has no task in this run");
+        if (estimator_) estimator_->begin(*solverTask_);
     }
     // Paused: no commands, and the observer solves at every sample (whoever drives it).
     if (paused_) {

@@ -49,7 +49,9 @@ ParameterUpdate ParameterEstimator::update(const Eigen::VectorXd& y, const Eigen
     }
     const double used = std::min(out.normalizedInnovation, gate);
     const double lambda = settings_.forgetting;
-    typicalInnovation_ = std::sqrt(lambda * typicalInnovation_ * typicalInnovation_ + (1 - lambda) * used * used);
+    // d_typ: exponentially weighted over the window, a running mean while fewer samples than it were seen.
+    const double weight = std::max(1 - lambda, 1.0 / static_cast<double>(++updates_));
+    typicalInnovation_ = std::sqrt((1 - weight) * typicalInnovation_ * typicalInnovation_ + weight * used * used);
 
     // The information of the window and the directions it determines, relative to the prior.
     Omega_ = settings_.forgetting * Omega_ + Phi.transpose() * Phi / sigma2;
@@ -76,9 +78,30 @@ ParameterUpdate ParameterEstimator::update(const Eigen::VectorXd& y, const Eigen
             step *= settings_.maxStep / largest;
         }
         theta_ += step;
+        // A parameter beyond its bound is held there, and the others take their best fit given
+        // it (the conditional mean: theta_f -= P_fC P_CC^-1 (theta_C - bound_C)); P is kept, so
+        // that the parameter can leave the bound when the data say so.
+        std::vector<Eigen::Index> clampedSet;
+        Eigen::VectorXd excess(p);
         for (Eigen::Index i = 0; i < p; ++i) {
             const double clamped = std::clamp(theta_[i], settings_.lower[i], settings_.upper[i]);
-            out.atBound[static_cast<size_t>(i)] = clamped != theta_[i] || clamped == settings_.lower[i] || clamped == settings_.upper[i];
+            excess[i] = theta_[i] - clamped;
+            if (clamped != theta_[i]) clampedSet.push_back(i);
+        }
+        if (!clampedSet.empty()) {
+            const Eigen::Index c = static_cast<Eigen::Index>(clampedSet.size());
+            Eigen::MatrixXd Pcc(c, c), Pxc(p, c);
+            Eigen::VectorXd delta(c);
+            for (Eigen::Index a = 0; a < c; ++a) {
+                delta[a] = excess[clampedSet[a]];
+                Pxc.col(a) = P_.col(clampedSet[a]);
+                for (Eigen::Index b = 0; b < c; ++b) Pcc(a, b) = P_(clampedSet[a], clampedSet[b]);
+            }
+            theta_ -= Pxc * Pcc.ldlt().solve(delta);  // the clamped ones land on their bounds
+        }
+        for (Eigen::Index i = 0; i < p; ++i) {
+            const double clamped = std::clamp(theta_[i], settings_.lower[i], settings_.upper[i]);  // round-off
+            out.atBound[static_cast<size_t>(i)] = clamped == settings_.lower[i] || clamped == settings_.upper[i];
             theta_[i] = clamped;
         }
         P_ = (P_ - K * Phi * P_) / lambda;

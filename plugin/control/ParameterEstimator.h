@@ -7,8 +7,9 @@
 //
 //   innovation   eps = y - y_hat,   S = Phi P Phi^T + R,   d^2 = eps^T S^-1 eps
 //   outliers     d > gate max(1, d_typ): eps <- eps gate max(1, d_typ) / d  (a bounded change), d_typ
-//                the exponentially weighted RMS of the recent (gated) d: a lone spike is cut, a
-//                persistent model error (d large at every sample) is not mistaken for one
+//                the RMS of the recent (gated) d, weighted by max(1 - lambda, 1/k) at sample k: a
+//                lone spike is cut, a persistent model error (d large at every sample) is not
+//                mistaken for one
 //   information  Omega <- lambda Omega + Phi^T R^-1 Phi   (what the data of the window determine)
 //   excitation   the directions v with v^T Omega v >= minExcitation v^T P0^-1 v (the window's data
 //                pin them down sqrt(minExcitation) times better than the prior): eigenvectors of
@@ -17,7 +18,8 @@
 //   gain         K = P Phi^T S^-1,   step = Pi K eps, shortened to |D^-1 step|_inf <= maxStep (a trust
 //                region in prior standard deviations: the model is linearized at theta_k, and a
 //                first error of many millimetres would otherwise jump far beyond where that holds),
-//                theta <- clamp(theta + step, lower, upper)
+//                theta <- theta + step; a parameter beyond its bound is set to it and the others
+//                to their best fit given it (theta_f -= P_fC P_CC^-1 (theta_C - bound_C)); P kept
 //   covariance   P <- (P - K Phi P) / lambda, its eigenvalues relative to P0 (of D^-1 P D^-1)
 //                capped at 1: the forgetting never makes the estimate less certain than the
 //                prior (no covariance wind-up while the data do not excite a direction)
@@ -69,6 +71,7 @@ private:
     Eigen::VectorXd theta_;
     Eigen::MatrixXd P_, Omega_;
     double typicalInnovation_ = 1;  // d_typ
+    long updates_ = 0;
 };
 
 }  // namespace soro

@@ -1,0 +1,23 @@
+<?xml version="1.0"?>
+<!-- ACPC, closed-loop positioning control on the adaptive observer (soro's extension of the seed paper: its future work). cpc.xml with the controller's
+     model corrected from the measurements while it controls (AdaptiveObserver, below); everything
+     else as in cpc.xml: the observer, the plant, the protocol, the gain and the goal.
+     The monitor adds each parameter's estimate, its standard deviation and flags per sample.
+     Run: build/bin/soro run scenes/paper/acpc.xml --duration 9.5 -->
+<Node name="root" gravity="0 0 -9810" dt="0.01">
+    <Value name="initialTension" value="580"/>
+    <Include file="include/observer.xml"/>
+    <Include file="include/plant.xml"/>
+    <Node name="Control">
+        <EffectorGoal name="goal" origin="start" startWindow="0.63" position="10 28.5 -15.5"/>
+        <ObserverClosedLoopController name="controller" mu="0.12" mode="force" period="0.03" startTime="1.5"
+                                      solver="@/Observer/constraints" goal="@goal" sensor="@/Plant/mocap" plant="@/Plant/servos" estimator="@adapt"/>
+        <!-- The adaptive observer (docs/control.md, "The adaptive observer"): the model knows the
+             robot's weight (gravity on its 0.5 kg, which the paper's observer leaves out) and
+             estimates its stiffness scale (E = s 180 kPa) and a constant load on the top (an
+             unmodelled weight: the ball, the finer plant's extra sag) from the measurements, at
+             every control sample, by recursive least squares on the model's sensitivities. -->
+        <AdaptiveObserver name="adapt" solver="@/Observer/constraints" gravity="0 0 -9810" stiffness="/Observer/fem"/>
+        <ControllerMonitor name="monitor" filename="acpc.csv"/>
+    </Node>
+</Node>
