@@ -44,3 +44,59 @@ TEST(PaperExperiment, UnknownExperimentIsAUsageError) {
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_NE(r.output.find("unknown experiment 'xyz'"), std::string::npos) << r.output;
 }
+
+// The adaptive observer (docs/control.md, "The adaptive observer") on the paper's plant (E + 15%,
+// gravity, finer mesh, noise): the open loop on it (AOPC) at least 5x below today's OPC (12.2 mm,
+// the fixed observer's, Table I), and its stiffness estimate over the last 2 s within 5% of the
+// scale that best fits the plant: 0.93 (the observer's E = 0.93 x 180 kPa with the same known
+// weight, found independently by the sweep of the fixed observer's E in docs/control.md).
+TEST(PaperExperiment, AdaptiveOpenLoopMeetsTheAcceptance) {
+    const auto dir = freshDirectory("paper-adaptive");
+    const CommandResult r = runSoro("experiment paper --only aopc --no-figures --output " + dir.string());
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    const auto table = readTable(dir / "table1.csv");
+    EXPECT_LT(table.at("aopc").at("average_error_mm"), 12.2 / 5);
+    const auto [stiffness, rows] = meanAfter(dir / "aopc.csv", "stiffness_fem", 6.0);
+    EXPECT_EQ(rows, 267);
+    EXPECT_NEAR(stiffness, 0.93, 0.05 * 0.93);
+    // The last 2 s within 3 sigma of the noise: the model became right.
+    EXPECT_LT(meanAfter(dir / "aopc.csv", "error_norm", 6.0).first, 0.3);
+}
+
+// A parameter at its bound: the stiffness kept at 0.97 or above (its best fit being 0.93) is held
+// there whenever the data push it below, flagged in the monitor's output at exactly those samples, and the open loop still ends within 1 mm of the goal
+// (the effector load takes up what the stiffness cannot).
+TEST(PaperExperiment, AdaptiveParameterAtItsBoundIsFlaggedAndTheLoopWorks) {
+    const auto dir = freshDirectory("paper-adaptive-bound");
+    const CommandResult r = runSoro("run " + std::string(SORO_SOURCE_DIR) +
+                                    "/scenes/paper/aopc.xml --duration 6 --quiet --set \"Control/adapt.stiffnessBounds=0.97 1.5\" --output " +
+                                    dir.string());
+    ASSERT_EQ(r.exitCode, 0) << r.output;
+    std::ifstream in(dir / "aopc.csv");
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::string> columns;
+    std::stringstream h(line);
+    for (std::string c; std::getline(h, c, ',');) columns.push_back(c);
+    auto column = [&](const std::string& name) { return std::find(columns.begin(), columns.end(), name) - columns.begin(); };
+    const auto s = column("stiffness_fem"), flag = column("stiffness_fem.at_bound"), error = column("error_norm");
+    ASSERT_LT(static_cast<size_t>(flag), columns.size());
+    long flagged = 0, rows = 0;
+    double lastError = 0, smallest = 2;
+    while (std::getline(in, line)) {
+        std::vector<std::string> cells;
+        std::stringstream row(line);
+        for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
+        ++rows;
+        smallest = std::min(smallest, std::stod(cells.at(s)));
+        if (cells.at(flag) == "1") {
+            ++flagged;
+            EXPECT_EQ(std::stod(cells.at(s)), 0.97) << "row " << rows;  // flagged: exactly at the bound
+        }
+        lastError = std::stod(cells.at(error));
+    }
+    EXPECT_GT(rows, 100);
+    EXPECT_GE(smallest, 0.97);
+    EXPECT_GT(flagged, 0);
+    EXPECT_LT(lastError, 1.0);
+}
