@@ -13,25 +13,36 @@
 namespace soro {
 
 void AdaptiveObserver::init(Scene& scene) {
+    // Links only: the solver and the force fields may be initialized after this component (it can
+    // sit in the body's node, whose solver initializes the node's components first).
     solver_ = &findConstraintSolver(*this, solver, solver.get());
-    if (!dynamic_cast<const StaticSolver*>(&solver_->getSolver()))
-        fail(solver, "an adaptive observer needs a quasi-static observer (StaticSolver); " + solver_->describe() + " has " +
-                         solver_->getSolver().describe());
-    if (stiffnessBounds.get().size() != 2 || stiffnessBounds.get()[0] > 1 || stiffnessBounds.get()[1] < 1)
-        fail(stiffnessBounds, "expected a lower bound <= 1 and an upper bound >= 1 (the scale starts at 1)");
-    // The force fields, each one of the observer's body.
-    const fem::SoftBodyModel& model = solver_->getSolver().getModel();
     for (const std::string& link : stiffness.get()) {
         std::string error;
         Component* target = resolveComponentLink(*getNode(), "@" + link, error);
         if (!target) fail(stiffness, error);
+        if (!dynamic_cast<const SoftForceField*>(target))
+            fail(stiffness, "'" + link + "' refers to " + target->describe() + ", expected a force field (TetrahedronFEMForceField, ...)");
+        if (std::find(fieldComponents_.begin(), fieldComponents_.end(), target) != fieldComponents_.end())
+            fail(stiffness, "'" + link + "' is named twice");
         scene.requireInitialized(*target);
-        const auto* field = dynamic_cast<const SoftForceField*>(target);
-        if (!field) fail(stiffness, "'" + link + "' refers to " + target->describe() + ", expected a force field (TetrahedronFEMForceField, ...)");
-        const fem::ForceField* f = &field->getForceField();
+        fieldComponents_.push_back(target);
+    }
+    if (stiffnessBounds.get().size() != 2 || stiffnessBounds.get()[0] > 1 || stiffnessBounds.get()[1] < 1)
+        fail(stiffnessBounds, "expected a lower bound <= 1 and an upper bound >= 1 (the scale starts at 1)");
+}
+
+void AdaptiveObserver::addToSystem(SystemBuilder&) {
+    if (!dynamic_cast<const StaticSolver*>(&solver_->getSolver()))
+        fail(solver, "an adaptive observer needs a quasi-static observer (StaticSolver); " + solver_->describe() + " has " +
+                         solver_->getSolver().describe());
+    // The force fields, each one of the observer's body.
+    const fem::SoftBodyModel& model = solver_->getSolver().getModel();
+    fields_.clear();
+    names_.clear();
+    for (const Component* target : fieldComponents_) {
+        const fem::ForceField* f = &dynamic_cast<const SoftForceField*>(target)->getForceField();
         if (std::find(model.forceFields.begin(), model.forceFields.end(), f) == model.forceFields.end())
-            fail(stiffness, "'" + link + "': " + target->describe() + " is not a force field of the body of " + solver_->describe());
-        if (std::find(fields_.begin(), fields_.end(), f) != fields_.end()) fail(stiffness, "'" + link + "' is named twice");
+            fail(stiffness, target->describe() + " is not a force field of the body of " + solver_->describe());
         fields_.push_back(f);
         names_.push_back("stiffness_" + target->getName());
     }

@@ -76,6 +76,7 @@ public:
                              Check().positive()};
 
     void init(Scene& scene) override;
+    void addToSystem(SystemBuilder& builder) override;
     const ConstraintSolver& getSolver() const { return *solver_; }
     // Parameter names for outputs: "stiffness_<field path>" ..., "load_<effector row>" ...
     const std::vector<std::string>& getParameterNames() const { return names_; }
@@ -88,6 +89,7 @@ public:
 
 private:
     const ConstraintSolver* solver_ = nullptr;
+    std::vector<const Component*> fieldComponents_;  // the stiffness links, resolved at init
     std::vector<const fem::ForceField*> fields_;
     std::vector<std::string> names_;
 };

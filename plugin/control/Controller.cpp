@@ -122,6 +122,16 @@ Eigen::VectorXd Controller::calcGoalRows(double time, const ConstraintSpace& spa
 
 // ---- ControllerTask ----
 
+namespace {
+
+// A displacement target within the actuator's stroke and at most its variation from delta_a,k.
+double clampDisplacement(double value, const ActuatorLimits& l, double deltaA) {
+    value = std::clamp(value, l.minDisplacement, l.maxDisplacement);
+    return std::clamp(value, deltaA - l.maxDisplacementVariation, deltaA + l.maxDisplacementVariation);
+}
+
+}  // namespace
+
 ControllerTask::ControllerTask(const Controller& component, const RunContext& context)
     : component_(component),
       context_(context),
@@ -204,8 +214,7 @@ void ControllerTask::atSample(const SampleInfo& sample, SimTK::State&) {
         if (c.kind == ActuatorCommand::Kind::Force) {
             value = std::clamp(value, l.minForce, l.maxForce);
         } else if (c.kind == ActuatorCommand::Kind::Displacement) {
-            value = std::clamp(value, l.minDisplacement, l.maxDisplacement);
-            value = std::clamp(value, space.deltaA[i] - l.maxDisplacementVariation, space.deltaA[i] + l.maxDisplacementVariation);
+            value = clampDisplacement(value, l, space.deltaA[i]);
         }
         if (value != c.value) {
             out.clamped[i] = true;
@@ -226,10 +235,24 @@ void ControllerTask::atSample(const SampleInfo& sample, SimTK::State&) {
                 if (out.commands[i].kind == ActuatorCommand::Kind::Force) dLambda[i] = out.commands[i].value - space.lambda[i];
             const Eigen::VectorXd predicted = space.deltaA + space.Waa * dLambda;
             out.plantCommands.resize(m);
-            for (int i = 0; i < m; ++i)
-                out.plantCommands[i] = out.commands[i].kind == ActuatorCommand::Kind::Displacement
-                                           ? out.commands[i]
-                                           : ActuatorCommand{ActuatorCommand::Kind::Displacement, predicted[i]};
+            for (int i = 0; i < m; ++i) {
+                if (out.commands[i].kind == ActuatorCommand::Kind::Displacement) {
+                    out.plantCommands[i] = out.commands[i];
+                    continue;
+                }
+                // With an adaptive observer the observer takes these targets too: within its
+                // cables' displacement limits, so that robot and model move alike.
+                double target = predicted[i];
+                if (estimator_) {
+                    const double clamped = clampDisplacement(target, limits[i], space.deltaA[i]);
+                    if (clamped != target) {
+                        out.clamped[i] = true;
+                        out.saturated = true;
+                    }
+                    target = clamped;
+                }
+                out.plantCommands[i] = {ActuatorCommand::Kind::Displacement, target};
+            }
         }
         plant_->send({sample.index, sample.time, out.plantCommands, space.deltaA});
     }

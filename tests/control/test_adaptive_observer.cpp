@@ -95,3 +95,33 @@ TEST(AdaptiveObserver, SensitivityEqualsTheFiniteDifferenceOfTheModel) {
     std::printf("sensitivity: d y / d s = (%.6g %.6g %.6g) mm, |d y / d f| = %.6g mm/mN\n", base.Phi(0, 0), base.Phi(1, 0), base.Phi(2, 0),
                 base.Phi.rightCols(3).norm());
 }
+
+namespace {
+
+// The control beam with a controller on an adaptive observer; the sensor measures the beam itself
+// (enough for the load-time checks). `adaptive`: the AdaptiveObserver's attributes.
+std::string adaptiveBeam(const std::string& adaptive, const std::string& controllerExtra = R"( sensor="@mocap")") {
+    return controlBeam(fourCables(),
+                       R"(<MotionCaptureSensor name="mocap" sigma="0"/>
+        <AdaptiveObserver name="adapt" )" + adaptive + R"(/>
+        <ObserverClosedLoopController name="controller" mu="0.5" estimator="@adapt")" + controllerExtra + "/>",
+                       kTwoSided);
+}
+
+}  // namespace
+
+// Bad input stops the load at the attribute (or the element) with what is wrong.
+TEST(AdaptiveObserver, BadInput) {
+    expectSceneErrorAt(adaptiveBeam(R"(stiffness="nothing")"), "stiffness=", "nothing");
+    expectSceneErrorAt(adaptiveBeam(R"(stiffness="Tip/tip")"), "stiffness=", "expected a force field");
+    expectSceneErrorAt(adaptiveBeam(R"(stiffnessBounds="1.2 2")"), "stiffnessBounds=", "lower bound <= 1");
+    expectSceneErrorAt(adaptiveBeam(R"(stiffnessBounds="0.5")"), "stiffnessBounds=", "lower bound <= 1 and an upper bound >= 1");
+    expectSceneErrorAt(adaptiveBeam(R"(effectorLoad="false")"), "<AdaptiveObserver", "estimates nothing");
+    expectSceneErrorAt(adaptiveBeam(R"(forgetting="1.5")"), "forgetting=", "1.5");
+    expectSceneErrorAt(adaptiveBeam(R"(measurementNoise="0")"), "measurementNoise=", "0");
+    expectSceneErrorAt(adaptiveBeam("", ""), "estimator=", "set the controller's 'sensor'");
+    // A dynamic observer: the estimator needs equilibria.
+    std::string dynamic = adaptiveBeam("");
+    dynamic.replace(dynamic.find("<StaticSolver/>"), 15, "<EulerImplicitSolver/>");
+    expectSceneErrorAt(dynamic, "<AdaptiveObserver", "needs a quasi-static observer (StaticSolver)");
+}
