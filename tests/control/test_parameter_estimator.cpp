@@ -46,6 +46,17 @@ ParameterEstimatorSettings wideSettings() {
     return s;
 }
 
+// The same with the AdaptiveObserver's guards at their defaults (excitation test, gate, trust
+// region) and a forgetting factor.
+ParameterEstimatorSettings guardedSettings(double forgetting) {
+    ParameterEstimatorSettings s = wideSettings();
+    s.forgetting = forgetting;
+    s.minExcitation = 100;
+    s.outlierGate = 5;
+    s.maxStep = 0.2;
+    return s;
+}
+
 const Eigen::VectorXd kTruth = vec({1.2, -0.7, 2.1, 0.45});
 
 Eigen::MatrixXd randomRegressor(std::mt19937_64& rng, int rows = kRows, int cols = kParams) {
@@ -117,11 +128,7 @@ TEST(ParameterEstimator, ConvergesToTheBatchLeastSquaresOnALinearModel) {
 
 TEST(ParameterEstimator, NoExcitationNoUpdate) {
     for (const double scale : {0.0, 1e-4}) {  // an identically zero regressor; a regressor below minExcitation
-        ParameterEstimatorSettings s = wideSettings();
-        s.forgetting = 0.9;
-        s.minExcitation = 100;
-        s.outlierGate = 5;
-        s.maxStep = 0.2;
+        ParameterEstimatorSettings s = guardedSettings(0.9);
         ParameterEstimator estimator(s);
         const Eigen::VectorXd theta0 = estimator.getTheta();
         const Eigen::MatrixXd P0 = estimator.getCovariance();
@@ -144,11 +151,7 @@ TEST(ParameterEstimator, NoExcitationNoUpdate) {
 }
 
 TEST(ParameterEstimator, UnexcitedDirectionDoesNotDrift) {
-    ParameterEstimatorSettings s = wideSettings();
-    s.forgetting = 0.98;
-    s.minExcitation = 100;
-    s.outlierGate = 5;
-    s.maxStep = 0.2;
+    ParameterEstimatorSettings s = guardedSettings(0.98);
     ParameterEstimator estimator(s);
     std::mt19937_64 rng(99);
     const Eigen::MatrixXd Phi = randomRegressor(rng);  // rank 3 for 4 parameters: the robot at rest
@@ -195,11 +198,7 @@ TEST(ParameterEstimator, UnexcitedDirectionDoesNotDrift) {
 }
 
 TEST(ParameterEstimator, OutlierMakesABoundedChange) {
-    ParameterEstimatorSettings s = wideSettings();
-    s.forgetting = 0.99;
-    s.minExcitation = 100;
-    s.outlierGate = 5;
-    s.maxStep = 0.2;
+    ParameterEstimatorSettings s = guardedSettings(0.99);
     ParameterEstimator estimator(s);
     std::mt19937_64 rng(2024);
     // d_typ as documented: the RMS of the gated d weighted by max(1 - lambda, 1/k), from 1.
@@ -366,11 +365,7 @@ TEST(ParameterEstimator, TrustRegionLimitsTheStep) {
 // With forgetting 1 too (d_typ then a running mean).
 TEST(ParameterEstimator, PersistentModelErrorIsNotAnOutlier) {
     for (const double lambda : {0.99, 1.0}) {
-        ParameterEstimatorSettings s = wideSettings();
-        s.forgetting = lambda;
-        s.minExcitation = 100;
-        s.outlierGate = 5;
-        s.maxStep = 0.2;
+        ParameterEstimatorSettings s = guardedSettings(lambda);
         ParameterEstimator estimator(s);
         std::mt19937_64 rng(77);
         const Eigen::VectorXd offset = Eigen::VectorXd::Constant(kRows, 20 * s.measurementNoise);

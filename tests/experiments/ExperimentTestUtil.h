@@ -31,29 +31,40 @@ inline std::map<std::string, std::map<std::string, double>> readTable(const std:
     return table;
 }
 
-// Mean of a CSV column over the rows with control_time > from (s), and the row count.
-inline std::pair<double, long> meanAfter(const std::filesystem::path& file, const std::string& column, double from) {
+// A CSV file: its header's columns and its rows' cells.
+struct CsvTable {
+    std::vector<std::string> columns;
+    std::vector<std::vector<std::string>> rows;
+    // The index of a column (columns.size() when there is none).
+    size_t find(const std::string& name) const { return static_cast<size_t>(std::find(columns.begin(), columns.end(), name) - columns.begin()); }
+};
+inline std::vector<std::string> splitCsvLine(const std::string& line) {
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
+    return cells;
+}
+inline CsvTable readCsv(const std::filesystem::path& file) {
     std::ifstream in(file);
     std::string line;
-    std::getline(in, line);
-    std::vector<std::string> columns;
-    std::stringstream h(line);
-    for (std::string c; std::getline(h, c, ',');) columns.push_back(c);
-    const size_t at = std::find(columns.begin(), columns.end(), column) - columns.begin();
-    const size_t timeAt = std::find(columns.begin(), columns.end(), "control_time") - columns.begin();
+    CsvTable table;
+    if (std::getline(in, line)) table.columns = splitCsvLine(line);
+    while (std::getline(in, line)) table.rows.push_back(splitCsvLine(line));
+    return table;
+}
+
+// Mean of a CSV column over the rows with control_time > from (s), and the row count.
+inline std::pair<double, long> meanAfter(const std::filesystem::path& file, const std::string& column, double from) {
+    const CsvTable table = readCsv(file);
+    const size_t at = table.find(column), timeAt = table.find("control_time");
     double sum = 0;
-    long n = 0, rows = 0;
-    while (std::getline(in, line)) {
-        std::vector<std::string> cells;
-        std::stringstream row(line);
-        for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
-        ++rows;
+    long n = 0;
+    for (const auto& cells : table.rows)
         if (std::stod(cells.at(timeAt)) > from) {
             sum += std::stod(cells.at(at));
             ++n;
         }
-    }
-    return {n ? sum / static_cast<double>(n) : NAN, rows};
+    return {n ? sum / static_cast<double>(n) : NAN, static_cast<long>(table.rows.size())};
 }
 
 // Experiment `closed` at least 3x better than `open` in average error, and stable: its error over

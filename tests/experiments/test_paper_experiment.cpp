@@ -72,29 +72,21 @@ TEST(PaperExperiment, AdaptiveParameterAtItsBoundIsFlaggedAndTheLoopWorks) {
                                     "/scenes/paper/aopc.xml --duration 6 --quiet --set \"Control/adapt.stiffnessBounds=0.97 1.5\" --output " +
                                     dir.string());
     ASSERT_EQ(r.exitCode, 0) << r.output;
-    std::ifstream in(dir / "aopc.csv");
-    std::string line;
-    std::getline(in, line);
-    std::vector<std::string> columns;
-    std::stringstream h(line);
-    for (std::string c; std::getline(h, c, ',');) columns.push_back(c);
-    auto column = [&](const std::string& name) { return std::find(columns.begin(), columns.end(), name) - columns.begin(); };
-    const auto s = column("stiffness_fem"), flag = column("stiffness_fem.at_bound"), error = column("error_norm");
-    ASSERT_LT(static_cast<size_t>(flag), columns.size());
-    long flagged = 0, rows = 0;
-    double lastError = 0, smallest = 2;
-    while (std::getline(in, line)) {
-        std::vector<std::string> cells;
-        std::stringstream row(line);
-        for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
-        ++rows;
+    const CsvTable table = readCsv(dir / "aopc.csv");
+    const size_t s = table.find("stiffness_fem"), flag = table.find("stiffness_fem.at_bound"), error = table.find("error_norm");
+    ASSERT_LT(flag, table.columns.size());
+    long flagged = 0;
+    const long rows = static_cast<long>(table.rows.size());
+    double smallest = 2;
+    for (size_t k = 0; k < table.rows.size(); ++k) {
+        const auto& cells = table.rows[k];
         smallest = std::min(smallest, std::stod(cells.at(s)));
         if (cells.at(flag) == "1") {
             ++flagged;
-            EXPECT_EQ(std::stod(cells.at(s)), 0.97) << "row " << rows;  // flagged: exactly at the bound
+            EXPECT_EQ(std::stod(cells.at(s)), 0.97) << "row " << k;  // flagged: exactly at the bound
         }
-        lastError = std::stod(cells.at(error));
     }
+    const double lastError = std::stod(table.rows.back().at(error));
     EXPECT_GT(rows, 100);
     EXPECT_GE(smallest, 0.97);
     EXPECT_GT(flagged, 0);
