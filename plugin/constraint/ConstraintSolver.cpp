@@ -318,15 +318,8 @@ private:
     // adds its geometric stiffness lambda d2L/dx2 = J^T G J, G = V diag(g) V^T, as U = J^T V, d = g.
     // Into the space's stability fields.
     fem::StabilityReport checkStability(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda) {
-        const auto& actuators = component_.getActuators();
         const Eigen::MatrixXd rows = step_.calcActuatorRows(x);
-        std::vector<Eigen::Index> held;
-        for (size_t i = 0; i < actuators.size(); ++i) {
-            const Eigen::Index k = static_cast<Eigen::Index>(i);
-            const fem::ActuatorLimits limits = actuators[i]->getLimits();
-            if (step_.updCommands()[i].kind == ActuatorCommand::Kind::Displacement && lambda[k] > limits.minForce && lambda[k] < limits.maxForce)
-                held.push_back(k);
-        }
+        const std::vector<Eigen::Index> held = step_.findHeldActuators(lambda);
         Eigen::MatrixXd H(static_cast<Eigen::Index>(held.size()), x.size());
         for (size_t r = 0; r < held.size(); ++r) H.row(static_cast<Eigen::Index>(r)) = rows.row(held[r]);
         Eigen::MatrixXd U;

@@ -43,6 +43,16 @@ void ConstraintStep::setEffectorLoad(const Eigen::VectorXd& rows, const Eigen::V
     effectorLoad_ = calcEffectorRows(x).transpose() * rows;
 }
 
+std::vector<Eigen::Index> ConstraintStep::findHeldActuators(const Eigen::VectorXd& lambda) const {
+    std::vector<Eigen::Index> held;
+    for (size_t i = 0; i < commands_.size(); ++i) {
+        const Eigen::Index k = static_cast<Eigen::Index>(i);
+        if (commands_[i].kind == ActuatorCommand::Kind::Displacement && lambda[k] > limits_[i].minForce && lambda[k] < limits_[i].maxForce)
+            held.push_back(k);
+    }
+    return held;
+}
+
 Eigen::MatrixXd ConstraintStep::calcSensitivity(fem::CholmodSolver& factor, const Eigen::VectorXd& x, const Eigen::VectorXd& lambda,
                                                 const Eigen::MatrixXd& B) const {
     const Eigen::MatrixXd Ha = calcActuatorRows(x), He = calcEffectorRows(x);
@@ -53,14 +63,7 @@ Eigen::MatrixXd ConstraintStep::calcSensitivity(fem::CholmodSolver& factor, cons
     for (Eigen::Index j = 0; j < B.cols(); ++j) U.col(j) = compliance.solve(factor, B.col(j));
     Eigen::MatrixXd dy = He * U;
     // The held cables: their length does not change, their tension does.
-    std::vector<Eigen::Index> held;
-    const auto& actuators = component_.getActuators();
-    for (size_t i = 0; i < actuators.size(); ++i) {
-        const Eigen::Index k = static_cast<Eigen::Index>(i);
-        const fem::ActuatorLimits& limits = limits_[i];
-        if (commands_[i].kind == ActuatorCommand::Kind::Displacement && lambda[k] > limits.minForce && lambda[k] < limits.maxForce)
-            held.push_back(k);
-    }
+    const std::vector<Eigen::Index> held = findHeldActuators(lambda);
     if (held.empty()) return dy;
     const Eigen::Index h = static_cast<Eigen::Index>(held.size());
     Eigen::MatrixXd Whh(h, h), Weh(He.rows(), h), HhU(h, B.cols());

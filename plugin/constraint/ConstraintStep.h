@@ -57,6 +57,10 @@ public:
     // estimate of an unmodelled weight: control/AdaptiveObserver.h).
     void setEffectorLoad(const Eigen::VectorXd& rows, const Eigen::VectorXd& x);
 
+    // The actuators whose length is held at tensions lambda: a displacement target with the
+    // tension strictly inside its bounds (the others' tension is fixed: a force, or a bound).
+    std::vector<Eigen::Index> findHeldActuators(const Eigen::VectorXd& lambda) const;
+
     // The sensitivity of the effector rows to model parameters at the equilibrium (x, lambda),
     // the columns of B (3n x p) being the parameters' generalized forces dr/dtheta (r = f_ext +
     // f(x) + H_a^T lambda): with the factor of K held (the last one of the sample), the cables'
