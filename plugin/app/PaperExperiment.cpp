@@ -264,7 +264,9 @@ int runPaperExperiments(const ExperimentOptions& options) {
             selected.push_back(&e);
     for (const std::string& name : options.only)
         if (std::none_of(std::begin(kExperiments), std::end(kExperiments), [&](const Experiment& e) { return name == e.name; })) {
-            std::cerr << "soro: error: --only: unknown experiment '" << name << "' (cpc, opc, cpcd, opcd, ctc, otc, acpc, aopc, acpcd, aopcd)\n";
+            std::string known;
+            for (const Experiment& e : kExperiments) known += (known.empty() ? "" : ", ") + std::string(e.name);
+            std::cerr << "soro: error: --only: unknown experiment '" << name << "' (" << known << ")\n";
             return 2;
         }
     std::filesystem::create_directories(options.outputDirectory);
