@@ -8,7 +8,8 @@ target_compile_definitions(soro_app PRIVATE
   SORO_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"
   SORO_PLOT_PAPER_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_paper.py"
   SORO_PLOT_SWEEP_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot_sweep.py"
-  SORO_VIEWER_ASSETS_DIR="${SORO_VIEWER_ASSETS_DIR}")
+  SORO_VIEWER_ASSETS_DIR="${SORO_VIEWER_ASSETS_DIR}"
+  SORO_VIEWER_ASSETS_FROM_BIN="${SORO_VIEWER_ASSETS_FROM_BIN}")
 set_target_properties(soro_app PROPERTIES OUTPUT_NAME soro)
 target_link_libraries(soro_app PRIVATE soro CLI11::CLI11 MPI::MPI_C nlohmann_json::nlohmann_json)
 install(TARGETS soro_app RUNTIME DESTINATION bin)

@@ -100,11 +100,23 @@ void printPage(const soro::view::PageSummary& page) {
                 page.lastTime, static_cast<double>(page.bytes) / 1e6);
 }
 
+// The viewer's scripts: beside the running soro (PREFIX/bin/soro, PREFIX/share/soro/viewer; in the
+// build tree build/bin and build/share/soro/viewer the same way), else this build's copy.
+std::string findViewerAssets() {
+    std::error_code error;
+    const std::filesystem::path executable = std::filesystem::read_symlink("/proc/self/exe", error);
+    if (!error) {
+        const std::filesystem::path beside = executable.parent_path() / SORO_VIEWER_ASSETS_FROM_BIN;
+        if (std::filesystem::exists(beside / "viewer.js", error)) return beside.lexically_normal().string();
+    }
+    return SORO_VIEWER_ASSETS_DIR;
+}
+
 soro::view::PageOptions makePageOptions(const std::string& directory, long stride) {
     soro::view::PageOptions options;
     options.outputDirectory = directory;
     options.stride = stride;
-    options.assetsDirectory = SORO_VIEWER_ASSETS_DIR;
+    options.assetsDirectory = findViewerAssets();
     return options;
 }
 
@@ -376,7 +388,7 @@ int main(int argc, char** argv) {
     soro::app::ExperimentOptions experimentOptions;
     experimentOptions.scenesDirectory = SORO_SCENES_DIR;
     experimentOptions.plotScript = SORO_PLOT_PAPER_SCRIPT;
-    experimentOptions.viewerAssets = SORO_VIEWER_ASSETS_DIR;
+    experimentOptions.viewerAssets = findViewerAssets();
     paper->add_option("--output", experimentOptions.outputDirectory, "Output directory (default soro-out/paper)");
     paper->add_option("--only", experimentOptions.only, "Experiments to run (default all): cpc opc cpcd opcd ctc otc")->delimiter(',');
     paper->add_option("--jobs", experimentOptions.jobs, "Experiments run at once, one thread each (default 1)")->check(CLI::PositiveNumber);

@@ -1,6 +1,6 @@
 # The browser viewer: the run's recording (Recording) and the page (Page). three.js is Debian's
-# libjs-three (r111), copied with the viewer's script into the build tree at configure time;
-# `soro view` embeds them in each page, so the page fetches nothing.
+# libjs-three (r111), copied with the viewer's script into the build tree at configure time and
+# installed into share/soro/viewer; `soro view` embeds them in each page, so the page fetches nothing.
 target_sources(soro PRIVATE Recording.cpp Page.cpp)
 target_link_libraries(soro PRIVATE nlohmann_json::nlohmann_json)
 
@@ -13,3 +13,7 @@ configure_file(${SORO_THREE_JS_DIR}/three.min.js ${SORO_VIEWER_ASSETS_DIR}/three
 configure_file(${SORO_THREE_JS_DIR}/examples/js/controls/OrbitControls.js ${SORO_VIEWER_ASSETS_DIR}/OrbitControls.js COPYONLY)
 configure_file(viewer.js ${SORO_VIEWER_ASSETS_DIR}/viewer.js COPYONLY)
 configure_file(viewer.css ${SORO_VIEWER_ASSETS_DIR}/viewer.css COPYONLY)
+install(DIRECTORY ${SORO_VIEWER_ASSETS_DIR}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/soro/viewer)
+# Where an installed soro finds them, relative to its executable (plugin/app/main.cpp).
+file(RELATIVE_PATH SORO_VIEWER_ASSETS_FROM_BIN /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_DATADIR}/soro/viewer)
+set(SORO_VIEWER_ASSETS_FROM_BIN ${SORO_VIEWER_ASSETS_FROM_BIN} CACHE INTERNAL "")

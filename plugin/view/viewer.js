@@ -94,7 +94,7 @@
         var restFloats = meta.restFloats;
         var bodies = meta.bodies.map(function (b, i) {
             return {
-                name: b.name, nodes: b.nodes.length, rest: new Float32Array(b.rest), triangles: b.triangles,
+                name: b.name, nodes: b.nodes.length, rest: new Float32Array(b.rest), triangles: new Uint32Array(b.triangles),
                 positions: blocks[2 + 2 * i], stress: blocks[3 + 2 * i], stressMax: meta.stressMax[i],
                 hasStress: b.vonMises
             };
@@ -120,9 +120,12 @@
         renderer.setClearColor(background, 1);
         document.body.appendChild(renderer.domElement);
         var scene = new THREE.Scene();
-        scene.add(new THREE.AmbientLight(0xffffff, 0.45));
-        var light = new THREE.DirectionalLight(0xffffff, 0.65);
-        scene.add(light);
+        // A headlight: ambient plus a directional light from the camera. The soft bodies are lit with
+        // the same two terms on the CPU (colorBody) and drawn unlit, see there.
+        var ambientIntensity = 0.45, diffuseIntensity = 0.65;
+        scene.add(new THREE.AmbientLight(0xffffff, ambientIntensity));
+        var light = new THREE.DirectionalLight(0xffffff, diffuseIntensity);
+        scene.add(light, light.target);
         var camera = new THREE.PerspectiveCamera(numberParam('fov', 40), window.innerWidth / window.innerHeight, 1, 1e5);
         camera.up.copy(up);
 
@@ -171,15 +174,17 @@
             b.color = new THREE.BufferAttribute(new Float32Array(3 * b.nodes), 3);
             geometry.setAttribute('position', b.position);
             geometry.setAttribute('color', b.color);
-            geometry.setIndex(b.triangles);
+            geometry.setIndex(new THREE.BufferAttribute(b.triangles, 1));
             var translucent = !onlySurface && bodies.length > 1 && i !== largest;
             b.material = onlySurface ? new THREE.MeshBasicMaterial({ color: 0xffffff, side: THREE.DoubleSide })
-                : new THREE.MeshLambertMaterial({
+                : new THREE.MeshBasicMaterial({
                     vertexColors: THREE.VertexColors, side: THREE.DoubleSide, transparent: translucent,
                     opacity: translucent ? 0.3 : 1, depthWrite: !translucent
                 });
+            b.normals = new Float32Array(3 * b.nodes);
             b.baseColor = new THREE.Color(bodyColors[i % bodyColors.length]);
             b.mesh = new THREE.Mesh(geometry, b.material);
+            b.mesh.frustumCulled = false;  // always in view: no bounding sphere to recompute per frame
             b.geometry = geometry;
             scene.add(b.mesh);
             // Largest displacement of the run, for the colour bar.
@@ -313,7 +318,29 @@
         }
         var colorMode = ['none', 'displacement', 'vonMises'].indexOf(params.get('color')) >= 0 ? params.get('color') : 'displacement';
         var rgb = [0, 0, 0];
+        // Vertex normals of frame k: the sum of the adjacent triangles' area-weighted normals.
+        function calcNormals(b, k) {
+            var p = b.positions, base = 3 * b.nodes * k, t = b.triangles, out = b.normals;
+            out.fill(0);
+            for (var f = 0; f < t.length; f += 3) {
+                var i = 3 * t[f], j = 3 * t[f + 1], l = 3 * t[f + 2];
+                var ax = p[base + j] - p[base + i], ay = p[base + j + 1] - p[base + i + 1], az = p[base + j + 2] - p[base + i + 2];
+                var bx = p[base + l] - p[base + i], by = p[base + l + 1] - p[base + i + 1], bz = p[base + l + 2] - p[base + i + 2];
+                var nx = ay * bz - az * by, ny = az * bx - ax * bz, nz = ax * by - ay * bx;
+                out[i] += nx; out[i + 1] += ny; out[i + 2] += nz;
+                out[j] += nx; out[j + 1] += ny; out[j + 2] += nz;
+                out[l] += nx; out[l + 1] += ny; out[l + 2] += nz;
+            }
+        }
+        // The colour of each node (displacement, stress or the body's own), lit by the headlight per
+        // vertex as MeshLambertMaterial does (Gouraud): colour × (ambient + diffuse |n·l|), |n·l| for
+        // both sides. Lit here, the bodies draw with an unlit material: in software WebGL (SwiftShader,
+        // no GPU) the lit shader was about a sixth of a frame's time at 960×640.
+        var headlight = new THREE.Vector3();
         function colorBody(b, k) {
+            calcNormals(b, k);
+            headlight.subVectors(camera.position, controls.target).normalize();
+            var lx = headlight.x, ly = headlight.y, lz = headlight.z, normals = b.normals;
             var c = b.color.array, base = 3 * b.nodes * k;
             for (var n = 0; n < b.nodes; ++n) {
                 if (colorMode === 'displacement' && b.displacementMax > 0) {
@@ -325,7 +352,10 @@
                 } else {
                     rgb[0] = b.baseColor.r; rgb[1] = b.baseColor.g; rgb[2] = b.baseColor.b;
                 }
-                c[3 * n] = rgb[0]; c[3 * n + 1] = rgb[1]; c[3 * n + 2] = rgb[2];
+                var nx = normals[3 * n], ny = normals[3 * n + 1], nz = normals[3 * n + 2];
+                var length = Math.sqrt(nx * nx + ny * ny + nz * nz);
+                var shade = ambientIntensity + (length > 0 ? diffuseIntensity * Math.abs(nx * lx + ny * ly + nz * lz) / length : 0);
+                c[3 * n] = shade * rgb[0]; c[3 * n + 1] = shade * rgb[1]; c[3 * n + 2] = shade * rgb[2];
             }
             b.color.needsUpdate = true;
         }
@@ -341,11 +371,7 @@
             bodies.forEach(function (b) {
                 b.position.array.set(b.positions.subarray(3 * b.nodes * k, 3 * b.nodes * (k + 1)));
                 b.position.needsUpdate = true;
-                if (!onlySurface) {
-                    b.geometry.computeVertexNormals();
-                    colorBody(b, k);
-                }
-                b.geometry.computeBoundingSphere();
+                if (!onlySurface) colorBody(b, k);
             });
             var base = k * restFloats;
             cables.forEach(function (c) {
@@ -476,7 +502,13 @@
         var last = null, measureStart = null, drawn = 0, updateMs = 0;
         function render() {
             light.position.copy(camera.position);
+            light.target.position.copy(controls.target);
             renderer.render(scene, camera);
+        }
+        // The camera moved: the headlight with it, so the bodies' shading.
+        function cameraMoved() {
+            if (!onlySurface) bodies.forEach(function (b) { colorBody(b, current); });
+            render();
         }
         // Draws only when something changed: a new frame while playing (every frame in turn with
         // measure), the camera moved (the controls' change event), a control used.
@@ -509,7 +541,7 @@
             }
             requestAnimationFrame(tick);
         }
-        controls.addEventListener('change', render);
+        controls.addEventListener('change', cameraMoved);
 
         updateColorBar();
         showFrame(Math.round(numberParam('frame', 0)));

@@ -22,4 +22,11 @@ test -f "$work/pi/libsoro_pi_controller.so"
 LD_LIBRARY_PATH="$work/prefix/lib" "$work/prefix/bin/soro" run "$source_dir/examples/controller_plugin/pi_beam.xml" --samples 20 \
     --quiet --output "$work/pi-out" --set "soro_pi_controller.path=$work/pi/libsoro_pi_controller.so"
 test -s "$work/pi-out/control.csv"
-echo "installed soro found by find_package(soro); example plugin and controller plugin built and loaded"
+# The installed soro writes its viewer pages from the installed scripts (share/soro/viewer), not
+# from the build tree's: a marker added to the installed viewer.js shows up in the page.
+test -f "$work/prefix/share/soro/viewer/three.min.js"
+echo "// soro-installed-viewer-marker" >> "$work/prefix/share/soro/viewer/viewer.js"
+LD_LIBRARY_PATH="$work/prefix/lib" "$work/prefix/bin/soro" run "$source_dir/examples/controller_plugin/pi_beam.xml" --samples 3 \
+    --quiet --view --output "$work/view-out" --set "soro_pi_controller.path=$work/pi/libsoro_pi_controller.so" > /dev/null
+grep -q "soro-installed-viewer-marker" "$work/view-out/view.html"
+echo "installed soro found by find_package(soro); example plugin and controller plugin built and loaded; viewer from share/soro/viewer"
