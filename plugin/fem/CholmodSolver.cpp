@@ -67,7 +67,10 @@ static void keepFreedMemory() {
     });
 }
 
-constexpr double kSimplicialSolveFlopsPerEntry = 100;
+// A thin factor: under this many flops per entry of L (the Diamond 60, box meshes 270-670), whose
+// supernodes are small; it gets more supernode merging (analyze) and a simplicial copy for
+// repeated one-column solves (solve).
+constexpr double kThinFlopsPerEntry = 100;
 
 struct CholmodSolver::Impl {
     cholmod_common common;
@@ -87,7 +90,7 @@ struct CholmodSolver::Impl {
     // one-column solve gets that copy (made once per factorization, about the cost of two solves;
     // factor reuse then pays it back at every later solve). With large supernodes (the boxes,
     // 270-670 flops per entry) the supernodal solve is the faster one (box5k: 7.4 against 10.8 ms
-    // for the step's solve): below kSimplicialSolveFlopsPerEntry only.
+    // for the step's solve): below kThinFlopsPerEntry only.
     cholmod_factor* simplicialCopy = nullptr;
     Workspace simplicialWorkspace;
     int oneColumnSolves = 0;  // on the current factor
@@ -178,6 +181,7 @@ void CholmodSolver::Impl::analyze(const SparseAssembler& A) {
     check("cholmod_analyze");
     perm.assign(static_cast<const int*>(ordered->Perm), static_cast<const int*>(ordered->Perm) + n);
     const bool supernodal = ordered->is_super;
+    const bool thin = common.fl < kThinFlopsPerEntry * common.lnz;
     orderingName = orderingNameOf(ordered->ordering);
     cholmod_free_factor(&ordered, &common);
 
@@ -216,12 +220,30 @@ void CholmodSolver::Impl::analyze(const SparseAssembler& A) {
     common.method[0].ordering = CHOLMOD_NATURAL;
     common.postorder = 0;
     common.supernodal = supernodal ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
+    const std::array<size_t, 3> savedNrelax{common.nrelax[0], common.nrelax[1], common.nrelax[2]};
+    const std::array<double, 3> savedZrelax{common.zrelax[0], common.zrelax[1], common.zrelax[2]};
+    if (thin) {
+        // Thin meshes (the Diamond: 60 flops per entry of L) have many small supernodes, one BLAS
+        // call each, whose fixed cost (OpenBLAS takes a process-wide lock for its buffer at every
+        // call) outweighs their flops. Merging more of them (CHOLMOD's relaxed amalgamation, up
+        // from its defaults 4/16/48 columns and 0.8/0.1/0.05 zeros) makes fewer, larger calls, so
+        // two runs in two threads of one process no longer wait on that lock: 1.46-1.70x -> 1.79-1.83x
+        // (bench/python_threads.py, the two settings interleaved). One run alone is within 2 % either
+        // way (the factorization the same, a one-column solve 0.16 -> 0.22 ms, fem_bench diamond).
+        // On the boxes (270-670 flops per entry) it would add 5-11 % of zeros' work: defaults there.
+        common.nrelax[0] = 16; common.nrelax[1] = 48; common.nrelax[2] = 128;
+        common.zrelax[0] = 0.8; common.zrelax[1] = 0.3; common.zrelax[2] = 0.1;
+    }
     cholmod_sparse permuted = wrapTriangle(n, nonZeros, permutedStarts.data(), permutedRows.data(), permutedValues.data(), permutedStype);
     L = cholmod_analyze(&permuted, &common);
     common.nmethods = savedMethods;
     common.method[0].ordering = savedOrdering;
     common.postorder = savedPostorder;
     common.supernodal = savedSupernodal;
+    for (int i = 0; i < 3; ++i) {
+        common.nrelax[i] = savedNrelax[i];
+        common.zrelax[i] = savedZrelax[i];
+    }
     if (!L) check("cholmod_analyze");
     check("cholmod_analyze");
     pattern = A.getPatternHandle();
@@ -268,7 +290,7 @@ void CholmodSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& B, Eigen::Ref
     // The factor to solve with: L, or for repeated one-column solves its simplicial copy.
     cholmod_factor* L = s.L;
     Impl::Workspace* workspace = &s.workspaces[m];
-    if (m == 1 && s.L->is_super && s.common.fl < kSimplicialSolveFlopsPerEntry * s.common.lnz && ++s.oneColumnSolves >= 2) {
+    if (m == 1 && s.L->is_super && s.common.fl < kThinFlopsPerEntry * s.common.lnz && ++s.oneColumnSolves >= 2) {
         if (!s.simplicialCopy) {
             s.simplicialCopy = cholmod_copy_factor(s.L, &s.common);
             if (!s.simplicialCopy) s.check("cholmod_copy_factor");
