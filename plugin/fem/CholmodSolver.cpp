@@ -228,8 +228,9 @@ void CholmodSolver::Impl::analyze(const SparseAssembler& A) {
         // call) outweighs their flops. Merging more of them (CHOLMOD's relaxed amalgamation, up
         // from its defaults 4/16/48 columns and 0.8/0.1/0.05 zeros) makes fewer, larger calls, so
         // two runs in two threads of one process no longer wait on that lock: 1.46-1.70x -> 1.79-1.83x
-        // (bench/python_threads.py, the two settings interleaved). One run alone is within 2 % either
-        // way (the factorization the same, a one-column solve 0.16 -> 0.22 ms, fem_bench diamond).
+        // (bench/python_threads.py, the two settings interleaved). One run alone is within 4 % either
+        // way (the factorization the same, a one-column solve 0.16 -> 0.22 ms, fem_bench diamond;
+        // 1000 dynamic Diamond steps 4.03 -> 4.17 s, 200 quasi-static ones 3.55 -> 3.46 s).
         // On the boxes (270-670 flops per entry) it would add 5-11 % of zeros' work: defaults there.
         common.nrelax[0] = 16; common.nrelax[1] = 48; common.nrelax[2] = 128;
         common.zrelax[0] = 0.8; common.zrelax[1] = 0.3; common.zrelax[2] = 0.1;
