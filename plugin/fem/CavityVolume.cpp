@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <map>
 #include <utility>
 
@@ -88,6 +89,34 @@ SurfaceCheck checkClosedSurface(const std::vector<Triangle>& triangles) {
     add(check.nonManifoldEdges, "edges shared by more than two triangles", nonManifold);
     add(check.degenerateTriangles, "degenerate triangles (a repeated node)", "");
     return check;
+}
+
+std::vector<Triangle> calcTetBoundary(const std::vector<std::array<int, 4>>& tetrahedra, const Eigen::VectorXd& x) {
+    // Each face by its sorted nodes: how many tetrahedra have it, the first one's nodes and opposite node.
+    struct Face {
+        Triangle nodes;
+        int opposite;
+        int count;
+    };
+    std::map<Triangle, Face> faces;
+    static const int kFace[4][4] = {{1, 2, 3, 0}, {0, 2, 3, 1}, {0, 1, 3, 2}, {0, 1, 2, 3}};
+    for (const auto& t : tetrahedra)
+        for (const auto& f : kFace) {
+            const Triangle nodes{t[f[0]], t[f[1]], t[f[2]]};
+            Triangle key = nodes;
+            std::sort(key.begin(), key.end());
+            ++faces.try_emplace(key, Face{nodes, t[f[3]], 0}).first->second.count;
+        }
+    auto p = [&](int i) { return Eigen::Vector3d(x.segment<3>(3 * i)); };
+    std::vector<Triangle> boundary;
+    for (const auto& [key, face] : faces) {
+        if (face.count != 1) continue;
+        Triangle n = face.nodes;
+        const Eigen::Vector3d normal = (p(n[1]) - p(n[0])).cross(p(n[2]) - p(n[0]));
+        if (normal.dot(p(face.opposite) - p(n[0])) > 0) std::swap(n[1], n[2]);
+        boundary.push_back(n);
+    }
+    return boundary;
 }
 
 }  // namespace soro::fem

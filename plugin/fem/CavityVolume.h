@@ -45,4 +45,8 @@ struct SurfaceCheck {
 };
 SurfaceCheck checkClosedSurface(const std::vector<Triangle>& triangles);
 
+// The boundary of a tetrahedral mesh: the faces of one tetrahedron only, oriented outwards at the
+// positions x (the opposite node behind each face), in the order of their sorted nodes.
+std::vector<Triangle> calcTetBoundary(const std::vector<std::array<int, 4>>& tetrahedra, const Eigen::VectorXd& x);
+
 }  // namespace soro::fem

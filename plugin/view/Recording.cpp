@@ -8,9 +8,10 @@
 #include "core/Scene.h"
 #include "core/StateReporter.h"
 #include "core/SystemBuilder.h"
+#include "fem/CavityVolume.h"
 #include "fem/TetForceField.h"
-#include "multibody/RigidBody.h"
 #include "io/OutputFiles.h"
+#include "multibody/RigidBody.h"
 #include "softbody/MechanicalObject.h"
 
 #include <Eigen/Geometry>
@@ -27,34 +28,11 @@
 namespace soro {
 
 TetSurface calcTetSurface(const std::vector<fem::Tet>& tetrahedra, const Eigen::VectorXd& positions) {
-    // Count each face (by its sorted nodes); keep its first occurrence with the opposite node.
-    struct Face {
-        std::array<int, 3> nodes;
-        int opposite;
-        int count;
-    };
-    std::map<std::array<int, 3>, Face> faces;
-    static const int kFace[4][4] = {{1, 2, 3, 0}, {0, 2, 3, 1}, {0, 1, 3, 2}, {0, 1, 2, 3}};
-    for (const fem::Tet& t : tetrahedra)
-        for (const auto& f : kFace) {
-            std::array<int, 3> nodes{t[f[0]], t[f[1]], t[f[2]]};
-            std::array<int, 3> key = nodes;
-            std::sort(key.begin(), key.end());
-            auto [it, inserted] = faces.try_emplace(key, Face{nodes, t[f[3]], 0});
-            ++it->second.count;
-        }
-    // Boundary faces, turned outward at the rest positions.
-    auto p = [&](int i) { return Eigen::Vector3d(positions.segment<3>(3 * i)); };
+    // The boundary faces, outward at the rest positions, renumbered over the surface nodes.
     TetSurface surface;
-    std::vector<std::array<int, 3>> triangles;
-    for (auto& [key, face] : faces) {
-        if (face.count != 1) continue;
-        std::array<int, 3> n = face.nodes;
-        const Eigen::Vector3d normal = (p(n[1]) - p(n[0])).cross(p(n[2]) - p(n[0]));
-        if (normal.dot(p(face.opposite) - p(n[0])) > 0) std::swap(n[1], n[2]);
-        triangles.push_back(n);
-        for (int i : n) surface.nodes.push_back(i);
-    }
+    std::vector<std::array<int, 3>> triangles = fem::calcTetBoundary(tetrahedra, positions);
+    for (const auto& t : triangles)
+        for (int i : t) surface.nodes.push_back(i);
     std::sort(surface.nodes.begin(), surface.nodes.end());
     surface.nodes.erase(std::unique(surface.nodes.begin(), surface.nodes.end()), surface.nodes.end());
     for (auto& t : triangles) {

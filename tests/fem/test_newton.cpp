@@ -508,28 +508,6 @@ TEST(ImplicitEuler, OneIterationIsTheLinearizedStepBitForBit) {
 // K_f in it (on the 150 kPa beam, an inflating 1 kPa already makes it indefinite in bending).
 constexpr double kStiffYoung = 3000;
 
-// The boundary faces of the tetrahedra (those of one tetrahedron only), their normals pointing out.
-std::vector<Triangle> boundaryTriangles(const TetMesh& mesh) {
-    std::map<std::array<int, 3>, std::pair<Triangle, int>> faces;
-    for (const Tet& t : mesh.tetrahedra)
-        for (int opposite = 0; opposite < 4; ++opposite) {
-            Triangle f;
-            for (int k = 0, j = 0; k < 4; ++k)
-                if (k != opposite) f[j++] = t[k];
-            const Vec3 n = (mesh.points[f[1]] - mesh.points[f[0]]).cross(mesh.points[f[2]] - mesh.points[f[0]]);
-            if (n.dot(mesh.points[t[opposite]] - mesh.points[f[0]]) > 0) std::swap(f[1], f[2]);
-            std::array<int, 3> key = f;
-            std::sort(key.begin(), key.end());
-            auto& entry = faces[key];
-            entry.first = f;
-            ++entry.second;
-        }
-    std::vector<Triangle> boundary;
-    for (const auto& [key, face] : faces)
-        if (face.second == 1) boundary.push_back(face.first);
-    return boundary;
-}
-
 // The pressure p on S as a follower load; withStiffness = false leaves K_f out of the tangent.
 FollowerLoad pressureOn(const std::vector<Triangle>& surface, double p, bool withStiffness) {
     FollowerLoad load;
@@ -576,7 +554,7 @@ TEST(ImplicitEuler, FollowerPressureStiffnessMakesTheLinearizedStepSecondOrder) 
     Beam beam([](const Eigen::VectorXd& rest, const std::vector<Tet>& tets) -> std::unique_ptr<ForceField> {
         return std::make_unique<LinearTetrahedronFEM>(rest, tets, kStiffYoung, kPoisson);
     });
-    const std::vector<Triangle> surface = boundaryTriangles(beam.mesh);
+    const std::vector<Triangle> surface = calcTetBoundary(beam.mesh.tetrahedra, beam.rest);
     ASSERT_TRUE(checkClosedSurface(surface).closed);
     ASSERT_GT(calcCavityVolume(surface, beam.rest), 0.99 * kLength * kSide * kSide);  // outward
     const double h = 0.05;
@@ -610,7 +588,7 @@ TEST(ImplicitEuler, NewtonUnderAFollowerPressureConvergesQuadratically) {
     Beam beam([](const Eigen::VectorXd& rest, const std::vector<Tet>& tets) -> std::unique_ptr<ForceField> {
         return std::make_unique<HyperelasticTetrahedronFEM>(rest, tets, HyperelasticTetrahedronFEM::Material::NeoHookean, kStiffYoung, kPoisson);
     });
-    const std::vector<Triangle> surface = boundaryTriangles(beam.mesh);
+    const std::vector<Triangle> surface = calcTetBoundary(beam.mesh.tetrahedra, beam.rest);
     const double h = 0.05, p = 4.0;
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(beam.rest.size());
     for (bool withStiffness : {true, false}) {
