@@ -279,6 +279,16 @@ const std::vector<Entry>& catalogue() {
     <PinJoint name="hinge" child="@bob"/>
 </Node>
 )", "mass=", "RigidBody 'bob': attribute 'mass': value from '@m.value': expected a value >= 0, got -3"));
+        // Outputs
+        c.push_back(sceneEntry("TwoOutputsInOneFile", R"(<Node name="root">
+    <RigidBody name="bob" mass="1"/>
+    <PinJoint name="hinge" child="@bob"/>
+    <WriteState name="trace" filename="out.csv"/>
+    <WriteState name="final" filename="./out.csv" at="end"/>
+</Node>
+)", "filename=\"./out.csv\"",
+                               "WriteState 'final': attribute 'filename': writes './out.csv', as WriteState 'trace' (scene.xml:4:5) does: "
+                               "two outputs in one file would corrupt each other; give one of them another filename"));
         // Files
         {
             Entry e{"MissingMeshFile", {{"scene.xml", softScene("beam.msh")}}, nullptr, "scene.xml"};
@@ -571,6 +581,7 @@ TEST(ErrorCatalogue, NonFiniteAttribute) { expectEntry("NonFiniteAttribute"); }
 TEST(ErrorCatalogue, BrokenLink) { expectEntry("BrokenLink"); }
 TEST(ErrorCatalogue, LinkToTheWrongKindOfComponent) { expectEntry("LinkToTheWrongKindOfComponent"); }
 TEST(ErrorCatalogue, LinkedValueOutOfRange) { expectEntry("LinkedValueOutOfRange"); }
+TEST(ErrorCatalogue, TwoOutputsInOneFile) { expectEntry("TwoOutputsInOneFile"); }
 TEST(ErrorCatalogue, MissingMeshFile) { expectEntry("MissingMeshFile"); }
 TEST(ErrorCatalogue, MeshFileIsADirectory) { expectEntry("MeshFileIsADirectory"); }
 TEST(ErrorCatalogue, MissingInclude) { expectEntry("MissingInclude"); }
