@@ -151,9 +151,7 @@ public:
     }
     void setEffectorLoad(const Eigen::VectorXd& rows) override {
         requireQuasiStatic("an effector load");
-        if (rows.size() != component_.getEffectorRowCount())
-            throw std::invalid_argument(component_.describe() + ": an effector load of " + std::to_string(rows.size()) + " rows for " +
-                                        std::to_string(component_.getEffectorRowCount()) + " effector rows");
+        step_.checkEffectorLoadRows(rows);  // now, where the caller is, not at the next sample
         pendingEffectorLoad_ = rows;  // mapped at the next sample's x_k
     }
     Eigen::MatrixXd calcParameterSensitivity(const std::vector<const fem::ForceField*>& fields, bool effectorLoads) override {

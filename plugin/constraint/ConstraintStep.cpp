@@ -36,10 +36,14 @@ Eigen::VectorXd ConstraintStep::calcExternalForce() const {
     return f;
 }
 
-void ConstraintStep::setEffectorLoad(const Eigen::VectorXd& rows, const Eigen::VectorXd& x) {
+void ConstraintStep::checkEffectorLoadRows(const Eigen::VectorXd& rows) const {
     if (rows.size() != effectorRows_)
         throw std::invalid_argument(component_.describe() + ": an effector load of " + std::to_string(rows.size()) + " rows for " +
                                     std::to_string(effectorRows_) + " effector rows");
+}
+
+void ConstraintStep::setEffectorLoad(const Eigen::VectorXd& rows, const Eigen::VectorXd& x) {
+    checkEffectorLoadRows(rows);
     effectorLoad_ = calcEffectorRows(x).transpose() * rows;
 }
 

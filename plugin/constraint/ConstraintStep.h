@@ -56,6 +56,8 @@ public:
     // point), added to f_ext as H_e(x)^T f from the next sample on (an adaptive observer's
     // estimate of an unmodelled weight: control/AdaptiveObserver.h).
     void setEffectorLoad(const Eigen::VectorXd& rows, const Eigen::VectorXd& x);
+    // Throws std::invalid_argument unless rows has one value per effector row.
+    void checkEffectorLoadRows(const Eigen::VectorXd& rows) const;
 
     // The actuators whose length is held at tensions lambda: a displacement target with the
     // tension strictly inside its bounds (the others' tension is fixed: a force, or a bound).
