@@ -169,20 +169,24 @@ void ConstraintStep::addSparseStiffness(const Eigen::VectorXd& x, const Eigen::V
 
 Eigen::VectorXd ConstraintStep::setUpDynamicStep(DynamicStepper& stepper, const Eigen::VectorXd& x, const Eigen::VectorXd& lambda) const {
     const auto& actuators = component_.getActuators();
+    // The held tensions: a constant load lambda_i H_i(x)^T for the cables; a follower load for the
+    // actuators with a stiffness of their own (cavities): f(x) = sum lambda_i H_i(x)^T,
+    // K_f = -sum lambda_i d2 delta_i/dx2, P = -sum lambda_i delta_i(x).
     Eigen::VectorXd load = calcExternalForce();
     Eigen::MatrixXd row(1, x.size());
+    std::vector<std::pair<const Actuator*, double>> followers;
     for (size_t i = 0; i < actuators.size(); ++i) {
-        if (actuators[i]->hasSparseStiffness() || lambda[static_cast<Eigen::Index>(i)] == 0) continue;
+        const double l = lambda[static_cast<Eigen::Index>(i)];
+        if (l == 0) continue;
+        if (actuators[i]->hasSparseStiffness()) {
+            followers.emplace_back(actuators[i], l);
+            continue;
+        }
         row.setZero();
         actuators[i]->addRow(x, row);
-        load += lambda[static_cast<Eigen::Index>(i)] * row.row(0).transpose();
+        load += l * row.row(0).transpose();
     }
     if (!hasSparseStiffness_) return load;
-    // The followers: f(x) = sum lambda_i H_i(x)^T, K_f = -sum lambda_i d2 delta_i/dx2, P = -sum lambda_i delta_i(x).
-    std::vector<std::pair<const Actuator*, double>> followers;
-    for (size_t i = 0; i < actuators.size(); ++i)
-        if (actuators[i]->hasSparseStiffness() && lambda[static_cast<Eigen::Index>(i)] != 0)
-            followers.emplace_back(actuators[i], lambda[static_cast<Eigen::Index>(i)]);
     fem::FollowerLoad follower;
     if (!followers.empty()) {
         follower.addForce = [followers](const Eigen::VectorXd& at, Eigen::VectorXd& f) {
