@@ -46,6 +46,7 @@ public:
 // problem with the equilibrium residual.
 class QuasiStaticStepper : public SoftBodyStepper {
 public:
+    using SoftBodyStepper::updOperatorFactor;  // the one-argument form, beside the one below
     // The equilibrium residual r = load + f_int(x) (fixed DOFs zeroed, 3n, mN).
     virtual void calcResidual(const Eigen::VectorXd& x, const Eigen::VectorXd& load, Eigen::VectorXd& r) const = 0;
     // Its exact derivative along v at constant load, dr = (df_int/dx)(x) v (fixed DOFs zeroed;
