@@ -22,7 +22,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
-#include <map>
 #include <stdexcept>
 
 namespace soro {
