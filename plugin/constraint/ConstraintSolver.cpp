@@ -130,6 +130,7 @@ public:
     }
     Phase getPhase() const override { return Phase::Solve; }
     const ConstraintSpace& getConstraintSpace() const override { return step_.getSpace(); }
+    std::shared_ptr<const ConstraintSpace> shareConstraintSpace() const override { return step_.shareSpace(); }
     void setCommand(int actuator, const ActuatorCommand& command) override { step_.updCommands().at(actuator) = command; }
     void setExternalLoad(const Eigen::VectorXd& f) override { step_.setExternalLoad(f); }
     void setPointMasses(const std::vector<fem::PointMass>& masses) override {

@@ -45,6 +45,8 @@
 #include "core/Sample.h"
 #include "solver/SoftBodyStepper.h"
 
+#include <memory>
+
 namespace soro {
 
 template <class T>
@@ -140,6 +142,9 @@ private:
 class ConstraintSolverTask : public SampleTask {
 public:
     virtual const ConstraintSpace& getConstraintSpace() const = 0;
+    // The same, shared: the reader's copy-free view of it, which the task never changes (the next
+    // sample writes into a new space while one is shared) and which outlives the task.
+    virtual std::shared_ptr<const ConstraintSpace> shareConstraintSpace() const = 0;
     // The command of actuator i for the next samples (until changed).
     virtual void setCommand(int actuator, const ActuatorCommand& command) = 0;
     // A nodal load f (3n, mN, the body's DOFs) added to the solver's f_ext from the next sample on

@@ -17,14 +17,14 @@ ConstraintStep::ConstraintStep(const ConstraintSolver& component) : component_(c
         limits_.push_back(a->getLimits());
         hasSparseStiffness_ = hasSparseStiffness_ || a->hasSparseStiffness();
     }
-    space_.actuators = component.getActuators();
-    space_.effectors = component.getEffectors();
+    space_->actuators = component.getActuators();
+    space_->effectors = component.getEffectors();
     effectorRows_ = component.getEffectorRowCount();
     // The weight of each effector row, for the controllers (PositionEffector weight).
-    space_.effectorWeight.resize(effectorRows_);
+    space_->effectorWeight.resize(effectorRows_);
     int row = 0;
     for (const PositionEffector* e : component.getEffectors()) {
-        space_.effectorWeight.segment(row, e->getRowCount()).setConstant(e->weight.get());
+        space_->effectorWeight.segment(row, e->getRowCount()).setConstant(e->weight.get());
         row += e->getRowCount();
     }
 }
@@ -229,8 +229,9 @@ fem::Compliance ConstraintStep::linearize(SoftBodyStepper& stepper, const Eigen:
     fem::CholmodSolver* factor;
     QuasiStaticStepper* quasiStatic = stepper.asQuasiStatic();
     bool sparseInFactor = false;
+    ConstraintSpace& space = updSpace();
     {
-        PhaseTimer timer(space_.timing.factorization);
+        PhaseTimer timer(space.timing.factorization);
         if (refactor && tensions && hasSparseStiffness_ && quasiStatic) {
             auto addStiffness = [&](fem::SparseAssembler& K) { addSparseStiffness(x, *tensions, K); };
             factor = &quasiStatic->updOperatorFactor(x, addStiffness, sparseInFactor);
@@ -244,30 +245,31 @@ fem::Compliance ConstraintStep::linearize(SoftBodyStepper& stepper, const Eigen:
     // The rows at x (and the actuators' stiffness not in the factor).
     Eigen::MatrixXd Ha, He, J, G;
     {
-        PhaseTimer timer(space_.timing.rows);
+        PhaseTimer timer(space.timing.rows);
         Ha = calcActuatorRows(x);
         He = calcEffectorRows(x);
         if (tensions) calcGeometricStiffness(x, *tensions, J, G, sparseInFactor);
     }
     // Y, W and delta_free in one multi-column solve.
-    PhaseTimer timer(space_.timing.compliance);
+    PhaseTimer timer(space.timing.compliance);
     fem::Compliance c = fem::calcCompliance(*factor, Ha, He, residual, J, G);
-    space_.Waa = std::move(c.Waa);
-    space_.Wea = std::move(c.Wea);
-    space_.deltaAFree = calcShortening(x);
-    space_.deltaEFree = calcEffectorValues(x);
+    space.Waa = std::move(c.Waa);
+    space.Wea = std::move(c.Wea);
+    space.deltaAFree = calcShortening(x);
+    space.deltaEFree = calcEffectorValues(x);
     if (residual) {
         *z = std::move(c.z);
-        space_.deltaAFree += Ha * *z;
-        space_.deltaEFree += He * *z;
+        space.deltaAFree += Ha * *z;
+        space.deltaEFree += He * *z;
     }
     return c;
 }
 
 Eigen::VectorXd ConstraintStep::solveTensions(const Eigen::VectorXd& lambdaPrev, const Eigen::VectorXd& deltaAPrev) {
-    const fem::ActuationProblem problem = fem::setUpActuation(space_.Waa, space_.deltaAFree, lambdaPrev, deltaAPrev, commands_, limits_);
+    ConstraintSpace& space = updSpace();
+    const fem::ActuationProblem problem = fem::setUpActuation(space.Waa, space.deltaAFree, lambdaPrev, deltaAPrev, commands_, limits_);
     // Displacement targets need W_aa nonsingular on the cables they drive.
-    const fem::TargetDependence dependence = fem::findDependentTargets(space_.Waa, problem);
+    const fem::TargetDependence dependence = fem::findDependentTargets(space.Waa, problem);
     if (dependence.dependent) {
         std::string names;
         for (int i : dependence.along) names += (names.empty() ? "" : ", ") + component_.getActuators()[i]->describe();
@@ -285,29 +287,30 @@ Eigen::VectorXd ConstraintStep::solveTensions(const Eigen::VectorXd& lambdaPrev,
     // The box QP.
     fem::Actuation actuation;
     try {
-        actuation = fem::solveActuation(space_.Waa, problem, lambdaPrev, component_.maxIterations.get());
+        actuation = fem::solveActuation(space.Waa, problem, lambdaPrev, component_.maxIterations.get());
     } catch (const std::invalid_argument& e) {
         throw std::runtime_error(component_.describe() + ": " + e.what());
     }
     if (!actuation.qp.converged)
         throw std::runtime_error(component_.describe() + ": the actuation QP did not converge in " + std::to_string(actuation.qp.iterations) +
                                  " iterations (KKT residual " + formatValue(actuation.qp.kktResidual) + ")");
-    space_.solverIterations = actuation.qp.iterations;
-    space_.solverResidual = actuation.qp.kktResidual;
-    space_.saturated = actuation.saturated;
+    space.solverIterations = actuation.qp.iterations;
+    space.solverResidual = actuation.qp.kktResidual;
+    space.saturated = actuation.saturated;
     return actuation.lambda;
 }
 
 // ---- Results ----
 
 void ConstraintStep::setResults(const Eigen::VectorXd& x, const Eigen::VectorXd& lambda, const SampleInfo& sample) {
-    space_.lambda = lambda;
-    space_.deltaA = calcShortening(x);
-    space_.deltaE = calcEffectorValues(x);
-    space_.cableLength = calcCableLengths(x);
-    space_.effectorGoal = getEffectorGoals();
-    space_.sample = sample.index;
-    space_.time = sample.time;
+    ConstraintSpace& space = updSpace();
+    space.lambda = lambda;
+    space.deltaA = calcShortening(x);
+    space.deltaE = calcEffectorValues(x);
+    space.cableLength = calcCableLengths(x);
+    space.effectorGoal = getEffectorGoals();
+    space.sample = sample.index;
+    space.time = sample.time;
 }
 
 }  // namespace soro

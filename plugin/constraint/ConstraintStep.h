@@ -10,6 +10,7 @@
 #include "fem/Compliance.h"
 
 #include <chrono>
+#include <memory>
 #include <stdexcept>
 
 namespace soro {
@@ -41,8 +42,16 @@ public:
 
     const ConstraintSolver& getComponent() const { return component_; }
     int getActuatorCount() const { return static_cast<int>(commands_.size()); }
-    ConstraintSpace& updSpace() { return space_; }
-    const ConstraintSpace& getSpace() const { return space_; }
+    // The space of this sample, to write into. A space shared with a reader (shareSpace(): a
+    // numpy view from Python) is never changed: the writes go to a copy of it, made here once per
+    // sample while the reader holds the old one (copy on write).
+    ConstraintSpace& updSpace() {
+        if (space_.use_count() > 1) space_ = std::make_shared<ConstraintSpace>(*space_);
+        return *space_;
+    }
+    const ConstraintSpace& getSpace() const { return *space_; }
+    // The space as it is now, kept alive (and unchanged) for as long as the reader holds it.
+    std::shared_ptr<const ConstraintSpace> shareSpace() const { return space_; }
     // The actuators' commands of the sample (controllers set them; the continuation scales them).
     std::vector<ActuatorCommand>& updCommands() { return commands_; }
     const std::vector<fem::ActuatorLimits>& getLimits() const { return limits_; }
@@ -120,7 +129,7 @@ private:
     const ConstraintSolver& component_;
     std::vector<ActuatorCommand> commands_;
     std::vector<fem::ActuatorLimits> limits_;
-    ConstraintSpace space_;
+    std::shared_ptr<ConstraintSpace> space_ = std::make_shared<ConstraintSpace>();
     int effectorRows_ = 0;
     long sampleIndex_ = 0;
     Eigen::VectorXd externalLoad_;  // setExternalLoad (3n, mN); empty: none

@@ -32,7 +32,7 @@ std::unique_ptr<SimTK::Integrator> makeIntegrator(const Scene& scene) {
 
 }  // namespace
 
-Simulation::Simulation(Scene& scene) : scene_(scene), state_(scene.getInitialState()) {
+Simulation::Simulation(Scene& scene) : scene_(scene), state_(std::make_shared<SimTK::State>(scene.getInitialState())) {
     scene_.updSystem().updSampleEvent().setListener([this](SimTK::State& state, bool& shouldTerminate) {
         long index = std::lround(state.getTime() / scene_.getSamplePeriod());
         if (index <= lastSample_ || index > finalSample_) return;
@@ -54,8 +54,8 @@ Simulation::~Simulation() {
 
 void Simulation::reset() {
     if (running_) end();
-    state_ = scene_.getInitialState();
-    lastGood_ = state_;
+    replaceState(scene_.getInitialState());
+    lastGood_ = *state_;
     lastSample_ = -1;
 }
 
@@ -66,10 +66,20 @@ SampleTask* Simulation::findTask(const Component& component) const {
 }
 
 void Simulation::setState(const SimTK::State& state) {
-    state_ = state;
-    lastGood_ = state_;
-    lastSample_ = std::lround(state_.getTime() / scene_.getSamplePeriod());
-    if (running_) stepper_->initialize(state_);  // a run in parts continues from it
+    replaceState(state);
+    lastGood_ = *state_;
+    lastSample_ = std::lround(state_->getTime() / scene_.getSamplePeriod());
+    if (running_) stepper_->initialize(*state_);  // a run in parts continues from it
+}
+
+void Simulation::replaceState(const SimTK::State& state) {
+    if (state_.use_count() > 1) state_ = std::make_shared<SimTK::State>(state);  // the shared one stays as it is
+    else *state_ = state;
+}
+
+SimTK::State& Simulation::updCurrentState() {
+    if (state_.use_count() > 1) state_ = std::make_shared<SimTK::State>(*state_);
+    return *state_;
 }
 
 void Simulation::sample(SimTK::State& state, long index) {
@@ -122,7 +132,7 @@ std::string Simulation::writeLastGoodState(const RunOptions& options) {
 void Simulation::begin(const RunOptions& options) {
     if (running_) throw RuntimeError("a run of scene '" + scene_.getName() + "' is already in progress (end() it first)");
     options_ = options;
-    firstSample_ = std::lround(state_.getTime() / scene_.getSamplePeriod());
+    firstSample_ = std::lround(state_->getTime() / scene_.getSamplePeriod());
     finalSample_ = firstSample_;
 
     // Fresh per-run tasks, in phase order (solvers, controllers, outputs).
@@ -143,14 +153,14 @@ void Simulation::begin(const RunOptions& options) {
 
     startTime_ = std::chrono::steady_clock::now();
     running_ = true;
-    lastGood_ = state_;
+    lastGood_ = *state_;
     try {
         if (options_.onStart) options_.onStart(*this);
         // The initial sample, then Simbody steps from sample to sample (advanceTo).
-        if (lastSample_ < firstSample_) sample(state_, firstSample_);
+        if (lastSample_ < firstSample_) sample(updCurrentState(), firstSample_);
         integrator_ = makeIntegrator(scene_);
         stepper_ = std::make_unique<SimTK::TimeStepper>(scene_.getSystem().getSystem(), *integrator_);
-        stepper_->initialize(state_);
+        stepper_->initialize(*state_);
     } catch (const std::exception& e) {
         fail(e);
     }
@@ -164,19 +174,19 @@ void Simulation::advanceTo(long target) {
     try {
         const double finalTime = finalSample_ * dt;
         stepper_->stepTo(finalTime);
-        state_ = stepper_->getState();
+        replaceState(stepper_->getState());
         // The event at the final time itself may be left to us: then the sample is taken on the
         // integrator's own state, which the next advanceTo continues from (as after an event).
         const bool stopped = options_.stopRequested && options_.stopRequested->load();
-        if (!stopped && lastSample_ < finalSample_ && std::abs(state_.getTime() - finalTime) <= 1e-9 * std::max(1.0, finalTime)) {
+        if (!stopped && lastSample_ < finalSample_ && std::abs(state_->getTime() - finalTime) <= 1e-9 * std::max(1.0, finalTime)) {
             SimTK::State& advanced = integrator_->updAdvancedState();
-            if (advanced.getTime() == state_.getTime()) {
+            if (advanced.getTime() == state_->getTime()) {
                 sample(advanced, finalSample_);
                 integrator_->reinitialize(SimTK::Stage::Model, false);
-                state_ = advanced;
+                replaceState(advanced);
             } else {  // an interpolated report: the sample on it, and the stepping restarts there
-                sample(state_, finalSample_);
-                stepper_->initialize(state_);
+                sample(updCurrentState(), finalSample_);
+                stepper_->initialize(*state_);
             }
         }
     } catch (const std::exception& e) {
@@ -189,12 +199,12 @@ RunSummary Simulation::end() {
     RunSummary summary;
     summary.stopped = lastSample_ < finalSample_;
     summary.samples = lastSample_ - firstSample_;
-    summary.simulatedTime = state_.getTime();
+    summary.simulatedTime = state_->getTime();
     running_ = false;
     stepper_.reset();
     integrator_.reset();
-    const SampleInfo last{lastSample_, state_.getTime()};
-    for (auto& task : tasks_) task->finish(last, state_);
+    const SampleInfo last{lastSample_, state_->getTime()};
+    for (auto& task : tasks_) task->finish(last, *state_);
     summary.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - startTime_).count();
     return summary;
 }
@@ -204,13 +214,13 @@ void Simulation::fail(const std::exception& e) {
     const double dt = scene_.getSamplePeriod();
     std::string message = "sample " + std::to_string(lastSample_ + 1) + " (t = " + formatValue((lastSample_ + 1) * dt) + " s): " + e.what();
     if (options_.writeLastGoodState) message += "; " + writeLastGoodState(options_);
-    state_ = lastGood_;
+    replaceState(lastGood_);
     running_ = false;
     stepper_.reset();
     integrator_.reset();
     for (auto& task : tasks_) {
         try {
-            task->finish(SampleInfo{lastSample_, state_.getTime()}, state_);
+            task->finish(SampleInfo{lastSample_, state_->getTime()}, *state_);
         } catch (const std::exception& closing) {
             message += std::string("; while closing the outputs: ") + closing.what();
         }
@@ -220,7 +230,7 @@ void Simulation::fail(const std::exception& e) {
 
 RunSummary Simulation::run(const RunOptions& options) {
     const double dt = scene_.getSamplePeriod();
-    const long first = std::lround(state_.getTime() / dt);
+    const long first = std::lround(state_->getTime() / dt);
     long count = 0;
     if (options.samples) count = *options.samples;
     else if (options.duration) count = std::lround(*options.duration / dt);

@@ -91,7 +91,10 @@ public:
     long getLastSample() const { return lastSample_; }
     // Back to the scene's initial State (time 0); a run in progress is ended first.
     void reset();
-    const SimTK::State& getState() const { return state_; }
+    const SimTK::State& getState() const { return *state_; }
+    // The current State, kept alive and unchanged for as long as the reader holds it (a numpy
+    // view from Python): while it is shared, the next sample goes into a new State.
+    std::shared_ptr<const SimTK::State> shareState() const { return state_; }
     // The task a component made for the current (or last finished) run; nullptr if none.
     SampleTask* findTask(const Component& component) const;
     // Continue from a State copied earlier from this simulation (or from the scene); a run in
@@ -100,6 +103,10 @@ public:
 
 private:
     void sample(SimTK::State& state, long index);
+    // The current State becomes `state` (a copy), or the current one to change in place; either
+    // leaves a State shared by shareState() as it is (copy on write).
+    void replaceState(const SimTK::State& state);
+    SimTK::State& updCurrentState();
     // After a failure: the last good state written by the tasks (or the fallback); the text for
     // the error message ("last good state (sample K, t = T s) written to ...").
     std::string writeLastGoodState(const RunOptions& options);
@@ -108,7 +115,7 @@ private:
     [[noreturn]] void fail(const std::exception& e);
 
     Scene& scene_;
-    SimTK::State state_;
+    std::shared_ptr<SimTK::State> state_;  // the current State (shareState)
     SimTK::State lastGood_;  // the State of lastSample_ after its tasks (the last completed sample)
     std::vector<std::unique_ptr<SampleTask>> tasks_;  // of the current run, in phase order
     std::vector<std::pair<const Component*, SampleTask*>> taskOwners_;

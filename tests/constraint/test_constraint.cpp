@@ -231,3 +231,55 @@ TEST(Constraint, ContinuationSolvesAPullThatOneNewtonSolveCannot) {
     EXPECT_LT((pieces.x - steps.x).lpNorm<Eigen::Infinity>(), 1e-7);
     EXPECT_LT((whole.x - steps.x).lpNorm<Eigen::Infinity>(), 1e-7);
 }
+
+TEST(Constraint, SharedStateAndSpaceStayAsTheyWere) {
+    // Simulation::shareState and ConstraintSolverTask::shareConstraintSpace (the Python module's
+    // views): a shared State or space is never changed by the samples that follow (they write
+    // into new ones), outlives the run and the simulation, and an unshared one is reused in place.
+    auto scene = Scene::loadText(cableBeam("large", force(10), force(10)), "shared.xml");
+    const auto* solver = scene->findComponent("Beam/constraints");
+    const auto* body = dynamic_cast<const MechanicalObject*>(scene->findComponent("Beam/dofs"));
+    std::shared_ptr<const SimTK::State> state;
+    std::shared_ptr<const ConstraintSpace> space;
+    ConstraintSpace spaceCopy;
+    Eigen::VectorXd xCopy;
+    {
+        Simulation simulation(*scene);
+        RunOptions options;
+        options.outputDirectory = freshDirectory("shared").string();
+        simulation.begin(options);
+        simulation.advanceTo(3);
+        auto* task = dynamic_cast<ConstraintSolverTask*>(simulation.findTask(*solver));
+        state = simulation.shareState();
+        space = task->shareConstraintSpace();
+        EXPECT_EQ(state.get(), &simulation.getState());
+        EXPECT_EQ(space.get(), &task->getConstraintSpace());
+        spaceCopy = *space;
+        xCopy = body->getState(*state).x;
+
+        task->setCommand(0, {ActuatorCommand::Kind::Force, 30});  // the next samples move the beam
+        simulation.advanceTo(6);
+        EXPECT_NE(state.get(), &simulation.getState());
+        EXPECT_NE(space.get(), &task->getConstraintSpace());
+        EXPECT_EQ(space->sample, 3);
+        EXPECT_EQ(task->getConstraintSpace().sample, 6);
+        EXPECT_GT((task->getConstraintSpace().lambda - spaceCopy.lambda).norm(), 1.0);
+        EXPECT_GT((body->getState(simulation.getState()).x - xCopy).norm(), 1e-3);
+
+        // Unshared, the current State and space are written in place: no new ones per sample.
+        const SimTK::State* current = &simulation.getState();
+        const ConstraintSpace* currentSpace = &task->getConstraintSpace();
+        simulation.advanceTo(8);
+        EXPECT_EQ(current, &simulation.getState());
+        EXPECT_EQ(currentSpace, &task->getConstraintSpace());
+        simulation.end();
+        simulation.reset();
+    }
+    // The simulation is gone: the shared ones still hold sample 3, bit for bit.
+    EXPECT_EQ(state->getTime(), spaceCopy.time);
+    EXPECT_EQ(body->getState(*state).x, xCopy);
+    EXPECT_EQ(space->Wea, spaceCopy.Wea);
+    EXPECT_EQ(space->Waa, spaceCopy.Waa);
+    EXPECT_EQ(space->lambda, spaceCopy.lambda);
+    EXPECT_EQ(space->deltaE, spaceCopy.deltaE);
+}
