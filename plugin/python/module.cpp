@@ -21,11 +21,13 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <optional>
 
 namespace py = pybind11;
 using soro::python::asArray;
 using soro::python::limitColumn;
+using soro::python::viewOf;
 
 namespace {
 
@@ -106,11 +108,18 @@ public:
     void reset() { simulation_.reset(); }
     double getTime() const { return simulation_.getState().getTime(); }
     long getSample() const { return std::lround(getTime() / scene_.getSamplePeriod()); }
+    // Read-only views (Arrays.h) of the node positions or velocities in the current State.
     py::array_t<double> positions(const std::string& path) const {
-        return asArray(findMechanicalObject(path).getState(simulation_.getState()).x, 3);
+        const soro::MechanicalObject& object = findMechanicalObject(path);
+        std::shared_ptr<const SimTK::State> state = simulation_.shareState();
+        const Eigen::VectorXd& values = object.getState(*state).x;  // before the State moves into the view
+        return viewOf(values, std::move(state), 3);
     }
     py::array_t<double> velocities(const std::string& path) const {
-        return asArray(findMechanicalObject(path).getState(simulation_.getState()).v, 3);
+        const soro::MechanicalObject& object = findMechanicalObject(path);
+        std::shared_ptr<const SimTK::State> state = simulation_.shareState();
+        const Eigen::VectorXd& values = object.getState(*state).v;  // before the State moves into the view
+        return viewOf(values, std::move(state), 3);
     }
     // Sets the node positions (mm) or velocities (mm/s) of the MechanicalObject at path in the
     // current state, e.g. to start the next run from a chosen state.
@@ -180,34 +189,36 @@ public:
     }
 
     // The constraint space of the ConstraintSolver at path at the last sample of the current or
-    // last run (ConstraintSpace.h), as arrays.
+    // last run (ConstraintSpace.h), as read-only views of it (Arrays.h).
     py::dict constraintSpace(const std::string& path) const {
         const auto& solver = findComponentAs<soro::ConstraintSolver>(scene_, path, "ConstraintSolver");
         const auto* task = dynamic_cast<const soro::ConstraintSolverTask*>(simulation_.findTask(solver));
         if (!task) throw py::value_error(solver.describe() + " has no constraint space yet: it is computed by run()");
-        const soro::ConstraintSpace& c = task->getConstraintSpace();
+        const std::shared_ptr<const soro::ConstraintSpace> space = task->shareConstraintSpace();
+        const soro::ConstraintSpace& c = *space;
         py::dict d;
         d["sample"] = c.sample;
         d["time"] = c.time;
         py::list actuators;
         for (const soro::Actuator* a : c.actuators) actuators.append(a->getPath());
         d["actuators"] = actuators;
-        d["W_aa"] = asArray(c.Waa);
-        d["W_ea"] = asArray(c.Wea);
-        d["delta_a_free"] = asArray(c.deltaAFree);
-        d["delta_e_free"] = asArray(c.deltaEFree);
-        d["delta_a"] = asArray(c.deltaA);
-        d["delta_e"] = asArray(c.deltaE);
-        d["lambda"] = asArray(c.lambda);
-        d["cable_length"] = asArray(c.cableLength);
-        d["effector_goal"] = asArray(c.effectorGoal);
+        d["W_aa"] = viewOf(c.Waa, space);
+        d["W_ea"] = viewOf(c.Wea, space);
+        d["delta_a_free"] = viewOf(c.deltaAFree, space);
+        d["delta_e_free"] = viewOf(c.deltaEFree, space);
+        d["delta_a"] = viewOf(c.deltaA, space);
+        d["delta_e"] = viewOf(c.deltaE, space);
+        d["lambda"] = viewOf(c.lambda, space);
+        d["cable_length"] = viewOf(c.cableLength, space);
+        d["effector_goal"] = viewOf(c.effectorGoal, space);
         d["saturated"] = c.saturated;
-        // The Jacobian J = W_ea W_aa^+ (Eq. 12) and singular values, as the ConstraintMonitor reports them.
+        // The Jacobian J = W_ea W_aa^+ (Eq. 12) and singular values, as the ConstraintMonitor
+        // reports them: computed here, and viewed in the report that holds them.
         if (c.Wea.size() > 0 && c.Waa.size() > 0) {
-            const soro::JacobianReport report = soro::analyzeJacobian(c.Wea, c.Waa);
-            d["J"] = asArray(report.J);
-            d["singular_values_W_ea"] = asArray(report.Wea.singularValues);
-            d["singular_values_J"] = asArray(report.Jac.singularValues);
+            const auto report = std::make_shared<const soro::JacobianReport>(soro::analyzeJacobian(c.Wea, c.Waa));
+            d["J"] = viewOf(report->J, report);
+            d["singular_values_W_ea"] = viewOf(report->Wea.singularValues, report);
+            d["singular_values_J"] = viewOf(report->Jac.singularValues, report);
         }
         d["stability"] = c.stability;
         return d;

@@ -68,6 +68,33 @@ def test_time_sample_reset_and_the_state_as_arrays(beam, tmp_path):
     np.testing.assert_array_equal(sim.positions("Beam/dofs"), rest)
 
 
+def test_the_state_arrays_are_read_only_views_that_keep_their_sample(beam, tmp_path):
+    # No copy: two reads at one sample view the same memory, owned by soro (the array's base).
+    # A view held across samples keeps its sample's values (soro writes the next samples into a
+    # new State while one is viewed), and outlives the run, the Simulation and the Scene.
+    import gc
+
+    sim = soro.Simulation(soro.load(str(beam)))
+    sim.step(5, output=str(tmp_path / "out"))
+    x, again, v = sim.positions("Beam/dofs"), sim.positions("Beam/dofs"), sim.velocities("Beam/dofs")
+    assert np.shares_memory(x, again) and not x.flags.owndata and x.base is not None
+    assert not x.flags.writeable and not v.flags.writeable and x.flags.c_contiguous
+    with pytest.raises(ValueError, match="read-only"):
+        x[0, 0] = 1.0
+    x_kept, v_kept = x.copy(), v.copy()
+    sim.step(5)
+    now = sim.positions("Beam/dofs")
+    assert not np.shares_memory(now, x) and np.abs(now - x).max() > 1e-3  # the beam moved on
+    np.testing.assert_array_equal(x, x_kept)
+    np.testing.assert_array_equal(v, v_kept)
+    sim.finish()
+    sim.reset()
+    del sim, again, now
+    gc.collect()
+    np.testing.assert_array_equal(x, x_kept)
+    np.testing.assert_array_equal(v, v_kept)
+
+
 def test_scene_errors_carry_the_file_line_and_column_of_soro_check(beam):
     # A misspelt attribute: the exception's fields are those of the CLI's first line.
     bad = beam.with_name("bad.xml")
@@ -136,6 +163,35 @@ def test_the_constraint_space_is_what_the_constraint_monitor_records(tmp_path):
     # J against numpy: W_ea W_aa^-1 (W_aa is well conditioned here), and its singular values.
     np.testing.assert_allclose(c["J"], c["W_ea"] @ np.linalg.inv(c["W_aa"]), rtol=1e-9, atol=1e-12)
     np.testing.assert_allclose(c["singular_values_J"], np.linalg.svd(c["J"], compute_uv=False), rtol=1e-12)
+
+
+def test_the_constraint_space_arrays_are_views_that_keep_their_sample(tmp_path):
+    # The Diamond's constraint space read twice at one sample: the same memory (no copy), read-only,
+    # W in Eigen's column-major order. Held while the run goes on and after reset(), the arrays
+    # keep the values of their sample, those the ConstraintMonitor wrote for it.
+    import json
+
+    sim = soro.Simulation(soro.load(str(pathlib.Path(os.environ["SORO_SOURCE_DIR"]) / "scenes" / "diamond" / "diamond_effector.xml")))
+    sim.step(3, output=str(tmp_path / "out"))
+    c, again = sim.constraint_space("Diamond/constraints"), sim.constraint_space("Diamond/constraints")
+    for key in ("W_aa", "W_ea", "delta_a_free", "delta_e_free", "delta_a", "delta_e", "lambda", "cable_length", "effector_goal"):
+        assert np.shares_memory(c[key], again[key]) and not c[key].flags.writeable and not c[key].flags.owndata, key
+    assert c["W_ea"].flags.f_contiguous and c["W_ea"].shape == (3, 4)
+    assert not c["J"].flags.writeable
+    kept = {key: np.array(c[key]) for key in ("W_ea", "W_aa", "lambda", "delta_e")}
+    sim.step(4)
+    now = sim.constraint_space("Diamond/constraints")
+    assert now["sample"] == 7 and not np.shares_memory(now["W_ea"], c["W_ea"])
+    sim.finish()
+    sim.reset()
+    del sim, again, now
+    record = [json.loads(line) for line in open(tmp_path / "out" / "constraints.jsonl")]
+    at3 = next(r for r in record if r["sample"] == 3)
+    assert record[-1]["sample"] == 7 and record[-1]["W_ea"] != at3["W_ea"]  # the space changed after sample 3
+    np.testing.assert_array_equal(c["W_ea"], np.array(at3["W_ea"]))
+    np.testing.assert_array_equal(c["W_aa"], np.array(at3["W_aa"]))
+    for key, value in kept.items():
+        np.testing.assert_array_equal(c[key], value)
 
 
 def test_set_command_is_the_cables_own_value(tmp_path):
