@@ -388,7 +388,7 @@ int main(int argc, char** argv) {
     soro::app::ExperimentOptions experimentOptions;
     experimentOptions.scenesDirectory = SORO_SCENES_DIR;
     experimentOptions.plotScript = SORO_PLOT_PAPER_SCRIPT;
-    experimentOptions.viewerAssets = findViewerAssets();
+    bool paperViews = true;  // the viewer's scripts are looked for only when the command runs
     paper->add_option("--output", experimentOptions.outputDirectory, "Output directory (default soro-out/paper)");
     paper->add_option("--only", experimentOptions.only, "Experiments to run (default all): cpc opc cpcd opcd ctc otc")->delimiter(',');
     paper->add_option("--jobs", experimentOptions.jobs, "Experiments run at once, one thread each (default 1)")->check(CLI::PositiveNumber);
@@ -397,7 +397,7 @@ int main(int argc, char** argv) {
     paper->add_option("--set", experimentSets, "Override an attribute in every experiment, e.g. Plant/fem.youngModulus=126");
     paper->add_flag("--no-figures", [&](std::int64_t) { experimentOptions.plotScript.clear(); }, "Do not make the PNG figures");
     paper->add_flag("--quiet", experimentOptions.quiet, "No line per experiment");
-    paper->add_flag("--no-view", [&](std::int64_t) { experimentOptions.viewerAssets.clear(); }, "Do not record the runs nor write their viewer pages");
+    paper->add_flag("--no-view", [&](std::int64_t) { paperViews = false; }, "Do not record the runs nor write their viewer pages");
 
     CLI::App* sweep = app.add_subcommand("sweep", "Run a design-variant sweep (docs/sweeps.md); under mpirun the variants are spread over the ranks");
     soro::app::SweepCommandOptions sweepOptions;
@@ -444,6 +444,7 @@ int main(int argc, char** argv) {
             CommonOptions sets;
             sets.sets = experimentSets;
             experimentOptions.scene = makeSceneOptions(sets);
+            if (paperViews) experimentOptions.viewerAssets = findViewerAssets();
             return soro::app::runPaperExperiments(experimentOptions);
         }
         if (*sweep) {
