@@ -6,6 +6,7 @@
 // The numerics are in fem/; this class binds them to the scene's cables and effectors, keeps the
 // run's commands and the ConstraintSpace, times the phases and words the errors. Per run.
 #include "constraint/ConstraintSolver.h"
+#include "core/CopyOnWrite.h"
 #include "fem/Actuation.h"
 #include "fem/Compliance.h"
 
@@ -42,13 +43,9 @@ public:
 
     const ConstraintSolver& getComponent() const { return component_; }
     int getActuatorCount() const { return static_cast<int>(commands_.size()); }
-    // The space of this sample, to write into. A space shared with a reader (shareSpace(): a
-    // numpy view from Python) is never changed: the writes go to a copy of it, made here once per
-    // sample while the reader holds the old one (copy on write).
-    ConstraintSpace& updSpace() {
-        if (space_.use_count() > 1) space_ = std::make_shared<ConstraintSpace>(*space_);
-        return *space_;
-    }
+    // The space of this sample, to write into; a space shared with a reader (shareSpace()) is left
+    // as it is and the writes go to a copy (core/CopyOnWrite.h).
+    ConstraintSpace& updSpace() { return updUnshared(space_); }
     const ConstraintSpace& getSpace() const { return *space_; }
     // The space as it is now, kept alive (and unchanged) for as long as the reader holds it.
     std::shared_ptr<const ConstraintSpace> shareSpace() const { return space_; }

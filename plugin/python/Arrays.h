@@ -3,10 +3,9 @@
 // (no copy), and copies of values made for Python.
 //
 // A view holds a shared reference to what owns its data (the Simulation's State, a solver's
-// ConstraintSpace: Simulation::shareState, ConstraintSolverTask::shareConstraintSpace). soro never
-// changes a shared State or space (the next sample writes into a new one, copy on write), so a
-// view neither changes under the Python code holding it nor dangles: it keeps the values of the
-// sample it was read at, as a copy would, for as long as it lives.
+// ConstraintSpace: Simulation::shareState, ConstraintSolverTask::shareConstraintSpace), which soro
+// never changes while it is shared (core/CopyOnWrite.h): a view keeps the values of the sample it
+// was read at, as a copy would, and never dangles.
 #include "fem/Actuation.h"
 
 #include <Eigen/Core>
@@ -40,6 +39,12 @@ inline pybind11::array_t<bool> asArray(const std::vector<bool>& values) {
     std::copy(values.begin(), values.end(), out.mutable_data());
     return out;
 }
+// One limit of every actuator (e.g. &fem::ActuatorLimits::maxForce), in the actuators' order.
+inline Eigen::VectorXd limitColumn(const std::vector<fem::ActuatorLimits>& limits, double fem::ActuatorLimits::*field) {
+    Eigen::VectorXd values(static_cast<Eigen::Index>(limits.size()));
+    for (size_t i = 0; i < limits.size(); ++i) values[static_cast<Eigen::Index>(i)] = limits[i].*field;
+    return values;
+}
 // The same array, made read-only (numpy's writeable flag off): values soro gives, not soro's to set.
 template <class T, int Flags>
 pybind11::array_t<T, Flags> readOnly(pybind11::array_t<T, Flags> a) {
@@ -68,13 +73,6 @@ inline pybind11::array_t<double> viewOf(const Eigen::VectorXd& values, std::shar
     pybind11::capsule base = keepAlive(std::move(owner));
     return readOnly(columns ? pybind11::array_t<double>({n / columns, columns}, {item * columns, item}, values.data(), base)
                             : pybind11::array_t<double>({n}, {item}, values.data(), base));
-}
-
-// One limit of every actuator (e.g. &fem::ActuatorLimits::maxForce), in the actuators' order.
-inline Eigen::VectorXd limitColumn(const std::vector<fem::ActuatorLimits>& limits, double fem::ActuatorLimits::*field) {
-    Eigen::VectorXd values(static_cast<Eigen::Index>(limits.size()));
-    for (size_t i = 0; i < limits.size(); ++i) values[static_cast<Eigen::Index>(i)] = limits[i].*field;
-    return values;
 }
 
 }  // namespace soro::python

@@ -108,17 +108,12 @@ public:
     void reset() { simulation_.reset(); }
     double getTime() const { return simulation_.getState().getTime(); }
     long getSample() const { return std::lround(getTime() / scene_.getSamplePeriod()); }
-    // Read-only views (Arrays.h) of the node positions or velocities in the current State.
-    py::array_t<double> positions(const std::string& path) const {
+    // A read-only view (Arrays.h), n x 3, of the node positions (&SoftBodyState::x) or velocities
+    // (&SoftBodyState::v) of the MechanicalObject at path in the current State.
+    py::array_t<double> nodeValues(const std::string& path, Eigen::VectorXd soro::SoftBodyState::*field) const {
         const soro::MechanicalObject& object = findMechanicalObject(path);
         std::shared_ptr<const SimTK::State> state = simulation_.shareState();
-        const Eigen::VectorXd& values = object.getState(*state).x;  // before the State moves into the view
-        return viewOf(values, std::move(state), 3);
-    }
-    py::array_t<double> velocities(const std::string& path) const {
-        const soro::MechanicalObject& object = findMechanicalObject(path);
-        std::shared_ptr<const SimTK::State> state = simulation_.shareState();
-        const Eigen::VectorXd& values = object.getState(*state).v;  // before the State moves into the view
+        const Eigen::VectorXd& values = object.getState(*state).*field;  // before the State moves into the view
         return viewOf(values, std::move(state), 3);
     }
     // Sets the node positions (mm) or velocities (mm/s) of the MechanicalObject at path in the
@@ -381,8 +376,10 @@ PYBIND11_MODULE(_soro, m) {
         .def("reset", &PySimulation::reset, "Back to the scene's initial state (time 0); a run in progress is ended first")
         .def_property_readonly("time", &PySimulation::getTime, "Simulated time (s)")
         .def_property_readonly("sample", &PySimulation::getSample, "Index of the current sample (0: the initial state)")
-        .def("positions", &PySimulation::positions, py::arg("path"), "Node positions (n x 3, mm) of the MechanicalObject at path")
-        .def("velocities", &PySimulation::velocities, py::arg("path"), "Node velocities (n x 3, mm/s) of the MechanicalObject at path")
+        .def("positions", [](const PySimulation& s, const std::string& path) { return s.nodeValues(path, &soro::SoftBodyState::x); },
+             py::arg("path"), "Node positions (n x 3, mm) of the MechanicalObject at path, a read-only view")
+        .def("velocities", [](const PySimulation& s, const std::string& path) { return s.nodeValues(path, &soro::SoftBodyState::v); },
+             py::arg("path"), "Node velocities (n x 3, mm/s) of the MechanicalObject at path, a read-only view")
         .def("set_positions", [](PySimulation& s, const std::string& path, const py::array_t<double, py::array::c_style | py::array::forcecast>& x) {
                  s.setNodeValues(path, x, true);
              }, py::arg("path"), py::arg("positions"), "Sets the node positions (n x 3, mm) of the MechanicalObject at path in the current state")

@@ -1,5 +1,6 @@
 #include "solver/Simulation.h"
 
+#include "core/CopyOnWrite.h"
 #include "io/LastGoodState.h"
 #include "solver/MultibodyIntegrator.h"
 #include "solver/SoftBodySolver.h"
@@ -54,7 +55,7 @@ Simulation::~Simulation() {
 
 void Simulation::reset() {
     if (running_) end();
-    replaceState(scene_.getInitialState());
+    assignUnshared(state_, scene_.getInitialState());
     lastGood_ = *state_;
     lastSample_ = -1;
 }
@@ -66,20 +67,10 @@ SampleTask* Simulation::findTask(const Component& component) const {
 }
 
 void Simulation::setState(const SimTK::State& state) {
-    replaceState(state);
+    assignUnshared(state_, state);
     lastGood_ = *state_;
     lastSample_ = std::lround(state_->getTime() / scene_.getSamplePeriod());
     if (running_) stepper_->initialize(*state_);  // a run in parts continues from it
-}
-
-void Simulation::replaceState(const SimTK::State& state) {
-    if (state_.use_count() > 1) state_ = std::make_shared<SimTK::State>(state);  // the shared one stays as it is
-    else *state_ = state;
-}
-
-SimTK::State& Simulation::updCurrentState() {
-    if (state_.use_count() > 1) state_ = std::make_shared<SimTK::State>(*state_);
-    return *state_;
 }
 
 void Simulation::sample(SimTK::State& state, long index) {
@@ -157,7 +148,7 @@ void Simulation::begin(const RunOptions& options) {
     try {
         if (options_.onStart) options_.onStart(*this);
         // The initial sample, then Simbody steps from sample to sample (advanceTo).
-        if (lastSample_ < firstSample_) sample(updCurrentState(), firstSample_);
+        if (lastSample_ < firstSample_) sample(updUnshared(state_), firstSample_);
         integrator_ = makeIntegrator(scene_);
         stepper_ = std::make_unique<SimTK::TimeStepper>(scene_.getSystem().getSystem(), *integrator_);
         stepper_->initialize(*state_);
@@ -174,7 +165,7 @@ void Simulation::advanceTo(long target) {
     try {
         const double finalTime = finalSample_ * dt;
         stepper_->stepTo(finalTime);
-        replaceState(stepper_->getState());
+        assignUnshared(state_, stepper_->getState());
         // The event at the final time itself may be left to us: then the sample is taken on the
         // integrator's own state, which the next advanceTo continues from (as after an event).
         const bool stopped = options_.stopRequested && options_.stopRequested->load();
@@ -183,9 +174,9 @@ void Simulation::advanceTo(long target) {
             if (advanced.getTime() == state_->getTime()) {
                 sample(advanced, finalSample_);
                 integrator_->reinitialize(SimTK::Stage::Model, false);
-                replaceState(advanced);
+                assignUnshared(state_, advanced);
             } else {  // an interpolated report: the sample on it, and the stepping restarts there
-                sample(updCurrentState(), finalSample_);
+                sample(updUnshared(state_), finalSample_);
                 stepper_->initialize(*state_);
             }
         }
@@ -214,7 +205,7 @@ void Simulation::fail(const std::exception& e) {
     const double dt = scene_.getSamplePeriod();
     std::string message = "sample " + std::to_string(lastSample_ + 1) + " (t = " + formatValue((lastSample_ + 1) * dt) + " s): " + e.what();
     if (options_.writeLastGoodState) message += "; " + writeLastGoodState(options_);
-    replaceState(lastGood_);
+    assignUnshared(state_, lastGood_);
     running_ = false;
     stepper_.reset();
     integrator_.reset();

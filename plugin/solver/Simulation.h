@@ -103,10 +103,6 @@ public:
 
 private:
     void sample(SimTK::State& state, long index);
-    // The current State becomes `state` (a copy), or the current one to change in place; either
-    // leaves a State shared by shareState() as it is (copy on write).
-    void replaceState(const SimTK::State& state);
-    SimTK::State& updCurrentState();
     // After a failure: the last good state written by the tasks (or the fallback); the text for
     // the error message ("last good state (sample K, t = T s) written to ...").
     std::string writeLastGoodState(const RunOptions& options);
@@ -115,7 +111,7 @@ private:
     [[noreturn]] void fail(const std::exception& e);
 
     Scene& scene_;
-    std::shared_ptr<SimTK::State> state_;  // the current State (shareState)
+    std::shared_ptr<SimTK::State> state_;  // the current State, copy on write (shareState; core/CopyOnWrite.h)
     SimTK::State lastGood_;  // the State of lastSample_ after its tasks (the last completed sample)
     std::vector<std::unique_ptr<SampleTask>> tasks_;  // of the current run, in phase order
     std::vector<std::pair<const Component*, SampleTask*>> taskOwners_;
