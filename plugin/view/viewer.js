@@ -176,9 +176,9 @@
             geometry.setAttribute('color', b.color);
             geometry.setIndex(new THREE.BufferAttribute(b.triangles, 1));
             var translucent = !onlySurface && bodies.length > 1 && i !== largest;
-            b.material = onlySurface ? new THREE.MeshBasicMaterial({ color: 0xffffff, side: THREE.DoubleSide })
+            b.material = onlySurface ? new THREE.MeshBasicMaterial({ color: 0xffffff, side: THREE.FrontSide })
                 : new THREE.MeshBasicMaterial({
-                    vertexColors: THREE.VertexColors, side: THREE.DoubleSide, transparent: translucent,
+                    vertexColors: THREE.VertexColors, side: translucent ? THREE.DoubleSide : THREE.FrontSide, transparent: translucent,
                     opacity: translucent ? 0.3 : 1, depthWrite: !translucent
                 });
             b.normals = new Float32Array(3 * b.nodes);
@@ -457,13 +457,22 @@
             colorBar.querySelector('#soro-bar-max').textContent = top.toPrecision(3);
             colorBar.querySelector('#soro-bar-label').textContent = colorMode === 'vonMises' ? 'von Mises (kPa)' : '|u| (mm)';
         }
+        // The clock and slider: exact at every frame shown while paused or stepped; while playing,
+        // redrawn at most every clockPeriodMs (as a video player's clock), since each change of the
+        // panel is laid out, painted and blended over the canvas again (in software WebGL about a
+        // tenth of a frame). data-frame and data-time are exact at every frame.
+        var clockPeriodMs = 100, clockShownAt = -Infinity;
         function updateClock() {
             var t = times[current];
             statusElement.setAttribute('data-frame', String(current));
             statusElement.setAttribute('data-time', t.toFixed(6));
+            var now = performance.now();
+            if (playing && now - clockShownAt < clockPeriodMs) return;
+            clockShownAt = playing ? now : -Infinity;
             statusElement.textContent = 't = ' + t.toFixed(3) + ' s   frame ' + (current + 1) + ' / ' + frameCount;
             slider.value = String(current);
-            playButton.textContent = playing ? 'pause' : 'play';
+            var label = playing ? 'pause' : 'play';
+            if (playButton.textContent !== label) playButton.textContent = label;
         }
         playButton.addEventListener('click', function () {
             playing = !playing;
@@ -536,7 +545,7 @@
                     ++drawn;
                     statusElement.setAttribute('data-fps', (1000 * drawn / (now - measureStart)).toFixed(1));
                     statusElement.setAttribute('data-update-ms', (updateMs / drawn).toFixed(2));
-                    if (now - measureStart > 1000 * measureSeconds) { measureSeconds = 0; playing = false; }
+                    if (now - measureStart > 1000 * measureSeconds) { measureSeconds = 0; playing = false; updateClock(); }
                 }
             }
             requestAnimationFrame(tick);
@@ -547,15 +556,23 @@
         showFrame(Math.round(numberParam('frame', 0)));
         playTime = times[current];
         render();
-        // Load time from the navigation's start (performance.now()'s origin) to the first frame drawn,
-        // with its parts: HTML and scripts parsed, data decoded, scene built and drawn.
-        var readyMs = performance.now();
-        renderer.getContext().finish();
-        statusElement.setAttribute('data-load-ms', readyMs.toFixed(0));
-        statusElement.setAttribute('data-parse-ms', startMs.toFixed(0));
-        statusElement.setAttribute('data-decode-ms', (decodedMs - startMs).toFixed(0));
-        statusElement.setAttribute('data-build-ms', (readyMs - decodedMs).toFixed(0));
-        statusElement.setAttribute('data-ready', '1');
-        requestAnimationFrame(tick);
+        // Load time: from the navigation's start (performance.now()'s origin) to the first frame on
+        // screen, with its parts: HTML and scripts parsed, data decoded, scene built and drawn, and
+        // the first frame presented. Presented when the second animation frame after the drawing
+        // begins (the compositor has taken it); in software WebGL this first presentation takes
+        // 0.1-0.3 s, which counted as the first frames of playing before.
+        var builtMs = performance.now();
+        requestAnimationFrame(function () {
+            requestAnimationFrame(function () {
+                var readyMs = performance.now();
+                statusElement.setAttribute('data-load-ms', readyMs.toFixed(0));
+                statusElement.setAttribute('data-parse-ms', startMs.toFixed(0));
+                statusElement.setAttribute('data-decode-ms', (decodedMs - startMs).toFixed(0));
+                statusElement.setAttribute('data-build-ms', (builtMs - decodedMs).toFixed(0));
+                statusElement.setAttribute('data-present-ms', (readyMs - builtMs).toFixed(0));
+                statusElement.setAttribute('data-ready', '1');
+                requestAnimationFrame(tick);
+            });
+        });
     }  // start
 })();

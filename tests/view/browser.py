@@ -112,7 +112,7 @@ class Page:
     uncaught exceptions reported after attaching are collected in `problems`; the page itself
     counts those from its first script on (data-errors); Chromium's stderr is kept in `stderr`."""
 
-    def __init__(self, page_url, window=(960, 640), timeout=90):
+    def __init__(self, page_url, window=(960, 640), timeout=90, flags=()):
         import time
         self.profile = tempfile.TemporaryDirectory(prefix="soro-chromium-", ignore_cleanup_errors=True)
         self.log = tempfile.TemporaryFile(mode="w+")
@@ -131,7 +131,7 @@ class Page:
                    "--enable-unsafe-swiftshader", "--disable-quic", "--no-first-run", "--disable-background-networking",
                    "--disable-component-update", "--disable-sync", "--disable-extensions", "--mute-audio",
                    "--user-data-dir=" + self.profile.name, "--enable-logging=stderr", "--v=0", "--remote-debugging-pipe",
-                   "--window-size=%d,%d" % window, "about:blank"]
+                   "--window-size=%d,%d" % window, *flags, "about:blank"]
         self.process = subprocess.Popen(command, pass_fds=(3, 4), stdout=subprocess.DEVNULL, stderr=self.log,
                                         preexec_fn=pipe_fds, start_new_session=True)
         os.close(chromium_read)
