@@ -164,7 +164,8 @@
         controls.update();
 
         // Soft bodies: one mesh each; the largest opaque, the others translucent (the paper scenes'
-        // observer over the plant it models).
+        // observer over the plant it models). Front faces only: the surface is closed and outward
+        // (calcTetSurface), so the back faces are hidden or, translucent, would double the blending.
         var largest = 0;
         bodies.forEach(function (b, i) { if (b.nodes > bodies[largest].nodes) largest = i; });
         var bodyColors = [0xd9a08b, 0x7fb3d5, 0xa3d9a0, 0xd5c17f];
@@ -178,7 +179,7 @@
             var translucent = !onlySurface && bodies.length > 1 && i !== largest;
             b.material = onlySurface ? new THREE.MeshBasicMaterial({ color: 0xffffff, side: THREE.FrontSide })
                 : new THREE.MeshBasicMaterial({
-                    vertexColors: THREE.VertexColors, side: translucent ? THREE.DoubleSide : THREE.FrontSide, transparent: translucent,
+                    vertexColors: THREE.VertexColors, side: THREE.FrontSide, transparent: translucent,
                     opacity: translucent ? 0.3 : 1, depthWrite: !translucent
                 });
             b.normals = new Float32Array(3 * b.nodes);
