@@ -142,9 +142,41 @@ private:
         }
     }
 
-    // ---- overrides: --set PATH=VALUE on the description ----
+    // ---- overrides: the scene's <Set>, then --set PATH=VALUE, on the description ----
+    // <Set path="Node/component.attribute" value="..."/>, a child of the root: the scene changes an
+    // attribute of a part it includes (scenes/paper/aopc.xml: the servos' calibration of
+    // include/plant.xml), in document order, before the command line's --set (which wins).
+    static std::vector<AttributeOverride> takeSceneSets(ElementDesc& root) {
+        std::vector<AttributeOverride> sets;
+        std::vector<ElementDesc> kept;
+        for (ElementDesc& child : root.children) {
+            if (child.tag != "Set") {
+                rejectNestedSets(child);
+                kept.push_back(std::move(child));
+                continue;
+            }
+            if (!child.children.empty()) throw SceneError(child.children.front().location, "Set: takes no child elements");
+            for (const AttributeDesc& a : child.attributes)
+                if (a.name != "path" && a.name != "value")
+                    throw SceneError(a.location, "Set: unknown attribute '" + a.name + "'" + didYouMean(a.name, {"path", "value"}));
+            const AttributeDesc* path = child.findAttribute("path");
+            const AttributeDesc* value = child.findAttribute("value");
+            if (!path || !value) throw SceneError(child.location, std::string("Set: missing required attribute '") + (path ? "value" : "path") + "'");
+            sets.push_back({path->value, value->value, value->location, path->location});
+        }
+        root.children = std::move(kept);
+        return sets;
+    }
+    static void rejectNestedSets(const ElementDesc& element) {
+        for (const ElementDesc& child : element.children) {
+            if (child.tag == "Set") throw SceneError(child.location, "Set: only as a child of the root <Node> (its path starts there)");
+            rejectNestedSets(child);
+        }
+    }
     void applyOverrides(ElementDesc& root) {
-        for (const auto& o : options_.overrides) {
+        std::vector<AttributeOverride> overrides = takeSceneSets(root);
+        overrides.insert(overrides.end(), options_.overrides.begin(), options_.overrides.end());
+        for (const auto& o : overrides) {
             const SourceLocation valueWhere = o.location.file.empty() ? SourceLocation{"--set " + o.path + "=" + o.value, 0, 0} : o.location;
             const SourceLocation where = o.pathLocation.file.empty() ? valueWhere : o.pathLocation;
             size_t dot = o.path.rfind('.');
@@ -248,6 +280,7 @@ private:
                 std::vector<std::string> names = scene_.registry_.getNames();
                 names.push_back("Node");
                 names.push_back("Include");
+                names.push_back("Set");
                 diagnostics_.error(childElement.location, "unknown component '" + childElement.tag + "'" +
                                                               didYouMean(childElement.tag, names));
                 continue;

@@ -117,6 +117,47 @@ TEST(Scene, OverridesChangeAttributesBeforeBuilding) {
     EXPECT_EQ(scene->getSamplePeriod(), 0.02);
 }
 
+TEST(Scene, SetChangesAnAttributeOfAnIncludedPart) {
+    // <Set> at the root changes what an included file wrote, in document order; --set wins.
+    auto dir = freshDirectory("scene-set");
+    std::filesystem::create_directories(dir / "parts");
+    writeFile(dir / "parts/arm.xml", R"(<Node name="Arm">
+    <RigidBody name="bob" mass="1" position="0 0 -10"/>
+    <PinJoint name="hinge" child="@bob"/>
+</Node>)");
+    writeFile(dir / "main.xml", sceneXml("    <Include file=\"parts/arm.xml\"/>\n"
+                                         "    <Set path=\"Arm/bob.mass\" value=\"2\"/>\n"
+                                         "    <Set path=\"Arm/bob.mass\" value=\"3\"/>\n"
+                                         "    <Set path=\"Arm/hinge.axis\" value=\"1 0 0\"/>\n"));
+    auto scene = Scene::loadFile((dir / "main.xml").string());
+    EXPECT_EQ(dynamic_cast<RigidBody*>(scene->findComponent("Arm/bob"))->mass.get(), 3.0);
+    EXPECT_EQ(dynamic_cast<PinJoint*>(scene->findComponent("Arm/hinge"))->axis.get(), Vec3(1, 0, 0));
+    EXPECT_EQ(scene->findComponent("Set"), nullptr);  // not a component
+    SceneOptions options;
+    options.overrides.push_back({"Arm/bob.mass", "5"});
+    EXPECT_EQ(dynamic_cast<RigidBody*>(Scene::loadFile((dir / "main.xml").string(), options)->findComponent("Arm/bob"))->mass.get(), 5.0);
+    // Errors point at the <Set>: a wrong path, a bad value, a misplaced or incomplete element.
+    const auto errorOf = [&](const std::string& body) {
+        writeFile(dir / "bad.xml", sceneXml("    <Include file=\"parts/arm.xml\"/>\n" + body));
+        try {
+            Scene::loadFile((dir / "bad.xml").string());
+        } catch (const SceneError& e) {
+            return e.diagnostics()[0].str();
+        }
+        return std::string("no error");
+    };
+    const std::string bad = (dir / "bad.xml").string();
+    EXPECT_EQ(errorOf("    <Set path=\"Arm/bobb.mass\" value=\"2\"/>\n"),
+              bad + ":3:10: error: no element named 'bobb' in 'Arm' (did you mean 'bob'?)");
+    EXPECT_EQ(errorOf("    <Set path=\"Arm/bob.mass\" value=\"heavy\"/>\n"),
+              bad + ":3:30: error: RigidBody 'bob': attribute 'mass': expected a number, got 'heavy'");
+    EXPECT_EQ(errorOf("    <Set path=\"Arm/bob.mass\"/>\n"), bad + ":3:5: error: Set: missing required attribute 'value'");
+    EXPECT_EQ(errorOf("    <Set path=\"Arm/bob.mass\" value=\"2\" vlaue=\"3\"/>\n"),
+              bad + ":3:40: error: Set: unknown attribute 'vlaue' (did you mean 'value'?)");
+    EXPECT_EQ(errorOf("    <Node name=\"N\">\n        <Set path=\"Arm/bob.mass\" value=\"2\"/>\n    </Node>\n"),
+              bad + ":4:9: error: Set: only as a child of the root <Node> (its path starts there)");
+}
+
 TEST(Scene, UnnamedComponentsAreNumbered) {
     auto scene = Scene::loadText(sceneXml("    <WriteState filename=\"a.csv\"/>\n    <WriteState filename=\"b.csv\"/>\n"), "n.xml");
     EXPECT_NE(scene->findComponent("WriteState"), nullptr);
