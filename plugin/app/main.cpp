@@ -390,7 +390,7 @@ int main(int argc, char** argv) {
     experimentOptions.plotScript = SORO_PLOT_PAPER_SCRIPT;
     bool paperViews = true;  // the viewer's scripts are looked for only when the command runs
     paper->add_option("--output", experimentOptions.outputDirectory, "Output directory (default soro-out/paper)");
-    paper->add_option("--only", experimentOptions.only, "Experiments to run (default all): cpc opc cpcd opcd ctc otc")->delimiter(',');
+    paper->add_option("--only", experimentOptions.only, "Experiments to run (default all): cpc opc cpcd opcd ctc otc acpc aopc acpcd aopcd")->delimiter(',');
     paper->add_option("--jobs", experimentOptions.jobs, "Experiments run at once, one thread each (default 1)")->check(CLI::PositiveNumber);
     paper->add_option("--scenes", experimentOptions.scenesDirectory, "Folder holding paper/*.xml (default: this build's scenes/)");
     std::vector<std::string> experimentSets;

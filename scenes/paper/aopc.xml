@@ -8,6 +8,15 @@
     <Value name="initialTension" value="580"/>
     <Include file="include/observer.xml"/>
     <Include file="include/plant.xml"/>
+    <!-- The adaptive model knows the robot's weight, so it and the servos share their cables' zero
+         (the rest length): the servos take the model's displacements as they are (calibrate
+         "false"), not offset by where each stood at the first command, which would keep the
+         model's cable lengths of that sample's estimate while its stiffness changes (on the 30%
+         softer plant the model then needs 11 mm more cable than the offset gives it, and the
+         estimate runs to its bound); and the model's cables get the servos' travel on the softer
+         plants (80 mm, include/observer.xml). docs/control.md, "The adaptive observer". -->
+    <Set path="Plant/servos.calibrate" value="false"/>
+    <Set path="Observer/cableStroke.value" value="80"/>
     <Node name="Control">
         <EffectorGoal name="goal" origin="start" startWindow="0.63" position="10 28.5 -15.5"/>
         <OpenLoopController name="controller" mu="0.5" mode="displacement" period="0.03" startTime="1.5"

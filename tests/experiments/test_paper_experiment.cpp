@@ -48,8 +48,7 @@ TEST(PaperExperiment, UnknownExperimentIsAUsageError) {
 // The adaptive observer (docs/control.md, "The adaptive observer") on the paper's plant (E + 15%,
 // gravity, finer mesh, noise): the open loop on it (AOPC) at least 5x below today's OPC (12.2 mm,
 // the fixed observer's, Table I), and its stiffness estimate over the last 2 s within 5% of the
-// scale that best fits the plant: 0.93 (the observer's E = 0.93 x 180 kPa with the same known
-// weight, found independently by the sweep of the fixed observer's E in docs/control.md).
+// scale that best fits the plant, found independently by the sweep of the fixed observer's E.
 TEST(PaperExperiment, AdaptiveOpenLoopMeetsTheAcceptance) {
     const auto dir = freshDirectory("paper-adaptive");
     const CommandResult r = runSoro("experiment paper --only aopc --no-figures --output " + dir.string());
@@ -58,12 +57,14 @@ TEST(PaperExperiment, AdaptiveOpenLoopMeetsTheAcceptance) {
     EXPECT_LT(table.at("aopc").at("average_error_mm"), 12.2 / 5);
     const auto [stiffness, rows] = meanAfter(dir / "aopc.csv", "stiffness_fem", 6.0);
     EXPECT_EQ(rows, 267);
-    EXPECT_NEAR(stiffness, 0.93, 0.05 * 0.93);
+    // Within 5% of the best fit of the fixed observer with the same weight, cables' zero and stroke,
+    // its E swept: s = 0.86 (docs/control.md, "The best-fit stiffness").
+    EXPECT_NEAR(stiffness, 0.86, 0.05 * 0.86);
     // The last 2 s within 3 sigma of the noise: the model became right.
     EXPECT_LT(meanAfter(dir / "aopc.csv", "error_norm", 6.0).first, 0.3);
 }
 
-// A parameter at its bound: the stiffness kept at 0.97 or above (its best fit being 0.93) is held
+// A parameter at its bound: the stiffness kept at 0.97 or above (its best fit being 0.86) is held
 // there whenever the data push it below, flagged in the monitor's output at exactly those samples, and the open loop still ends within 1 mm of the goal
 // (the effector load takes up what the stiffness cannot).
 TEST(PaperExperiment, AdaptiveParameterAtItsBoundIsFlaggedAndTheLoopWorks) {

@@ -1,7 +1,7 @@
 // The longer runs of `soro experiment paper` (label "long", outside the default CI run; about
 // 20 min on 2 cores): the disturbance and tracking pairs against the acceptance of the control
 // issue, and the closed loop stable and 3x better in every pair under other plant stiffnesses
-// (E -30% and +30% of the observer's) and with the D experiments' ball 2.5 and 5 times heavier.
+// (E -30% and +30% of the observer's; there the adaptive pair too) and with the D experiments' ball 2.5 and 5 times heavier.
 #include "ExperimentTestUtil.h"
 
 #include <tuple>
@@ -45,6 +45,13 @@ TEST(PaperExperiment, ClosedLoopStaysBetterForPlantStiffnessErrors) {
         expectPairAccepted(dir, false);
         expectBetterAndStable(dir, "cpcd", "opcd", 8.0);
         expectBetterAndStable(dir, "ctc", "otc", 10 * M_PI);
+        // The adaptive pair, without retuning (docs/control.md, "Other plants"): the open loop at
+        // least 5x below the fixed observer's nominal 12.2 mm, the closed loop within 3 sigma of the
+        // noise over its last 2 s.
+        const auto table = readTable(dir / "table1.csv");
+        ASSERT_TRUE(table.count("aopc") && table.count("acpc")) << r.output;
+        EXPECT_LT(table.at("aopc").at("average_error_mm"), 12.2 / 5) << E;
+        EXPECT_LT(meanAfter(dir / "acpc.csv", "error_norm", 6.0).first, 0.3) << E;
     }
 }
 

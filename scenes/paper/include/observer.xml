@@ -15,12 +15,14 @@
      Cables: one-sided (minForce 0: a cable cannot push), at most 5 N, their tension at the start
      the scene's Value 'initialTension' (mN), at most 3 mm of travel per control sample
      (100 mm/s at T = 30 ms, the servos' speed; a larger step is clamped and flagged saturated)
-     and displacement targets of at most 50 mm of shortening (maxPositiveDisp, the servos'
-     stroke): the open loop on the 30% softer plant with the ball, whose goal lies 48 mm below the
-     model's top, drove the model's cables to 72 mm, where its legs buckle (the tensions level off
-     at 3.3 N while the cables shorten) and Newton found no equilibrium. The nominal open loops
-     stay below 47 mm; the closed loops' force commands are not bounded by it (up to 67 mm on the
-     softer plant, 42 mm nominal).
+     and displacement targets of at most cableStroke = 50 mm of shortening (maxPositiveDisp, the
+     servos' stroke): the open loop on the 30% softer plant with the ball, whose goal lies 48 mm
+     below the model's top, drove the model's cables to 72 mm, where its legs buckle (the tensions
+     level off at 3.3 N while the cables shorten) and Newton found no equilibrium. The nominal open
+     loops stay below 47 mm; the closed loops' force commands are not bounded by it (up to 67 mm on
+     the softer plant, 42 mm nominal). The adaptive scenes (acpc.xml ...) set 80 mm: their model
+     knows the weight and takes the servos' own displacements, which on the 30% softer plant reach
+     60-72 mm.
      Included by cpc.xml ... otc.xml; units mm, kg, s (mN, kPa). -->
 <Node name="Observer" gravity="0 0 0">
     <MeshGmshLoader name="loader" filename="../../diamond/diamond.msh"/>
@@ -34,24 +36,26 @@
     <FixedConstraint name="fixed" indices="@base.indices"/>
     <StaticSolver name="solver"/>
     <ConstraintSolver name="constraints" tolerance="0.01" newtonIterations="200" newtonRefactorEvery="5"/>
+    <!-- The servos' stroke (mm of shortening), see above; the adaptive scenes set it to 80 mm. -->
+    <Value name="cableStroke" value="50"/>
     <Node name="North">
         <MechanicalObject name="points" position="0 90 45"/>
-        <CableActuator name="north" pullPoint="0 15 -35" initialForce="@initialTension.value" maxForce="5000" maxPositiveDisp="50" maxDispVariation="3"/>
+        <CableActuator name="north" pullPoint="0 15 -35" initialForce="@initialTension.value" maxForce="5000" maxPositiveDisp="@cableStroke.value" maxDispVariation="3"/>
         <BarycentricMapping/>
     </Node>
     <Node name="West">
         <MechanicalObject name="points" position="-90 0 45"/>
-        <CableActuator name="west" pullPoint="-15 0 -35" initialForce="@initialTension.value" maxForce="5000" maxPositiveDisp="50" maxDispVariation="3"/>
+        <CableActuator name="west" pullPoint="-15 0 -35" initialForce="@initialTension.value" maxForce="5000" maxPositiveDisp="@cableStroke.value" maxDispVariation="3"/>
         <BarycentricMapping/>
     </Node>
     <Node name="South">
         <MechanicalObject name="points" position="0 -90 45"/>
-        <CableActuator name="south" pullPoint="0 -15 -35" initialForce="@initialTension.value" maxForce="5000" maxPositiveDisp="50" maxDispVariation="3"/>
+        <CableActuator name="south" pullPoint="0 -15 -35" initialForce="@initialTension.value" maxForce="5000" maxPositiveDisp="@cableStroke.value" maxDispVariation="3"/>
         <BarycentricMapping/>
     </Node>
     <Node name="East">
         <MechanicalObject name="points" position="90 0 45"/>
-        <CableActuator name="east" pullPoint="15 0 -35" initialForce="@initialTension.value" maxForce="5000" maxPositiveDisp="50" maxDispVariation="3"/>
+        <CableActuator name="east" pullPoint="15 0 -35" initialForce="@initialTension.value" maxForce="5000" maxPositiveDisp="@cableStroke.value" maxDispVariation="3"/>
         <BarycentricMapping/>
     </Node>
     <!-- The effector: the top point. Its goal is the controller's (goal link); effectorGoal is
