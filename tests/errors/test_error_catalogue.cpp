@@ -418,6 +418,13 @@ const std::vector<Entry>& catalogue() {
             e.shown = {kArmScene};
             c.push_back(e);
         }
+        c.push_back(sceneEntry("SceneSetNamesNoElement", R"(<Node name="root">
+    <Node name="Arm">
+        <RigidBody name="bob" mass="1"/>
+    </Node>
+    <Set path="Arm/bobb.mass" value="2"/>
+</Node>
+)", "path=", "no element named 'bobb' in 'Arm' (did you mean 'bob'?)"));
         {
             const std::string sweep = R"(<Sweep scene="scene.xml" generator="grd">
     <Parameter name="mass" values="1 2"/>
@@ -607,6 +614,7 @@ TEST(ErrorCatalogue, PluginBuiltAgainstAnotherVersion) { expectEntry("PluginBuil
 TEST(ErrorCatalogue, PluginWithoutRegistrationFunction) { expectEntry("PluginWithoutRegistrationFunction"); }
 TEST(ErrorCatalogue, PluginRegistrationThrows) { expectEntry("PluginRegistrationThrows"); }
 TEST(ErrorCatalogue, SetPathNamesNoElement) { expectEntry("SetPathNamesNoElement"); }
+TEST(ErrorCatalogue, SceneSetNamesNoElement) { expectEntry("SceneSetNamesNoElement"); }
 TEST(ErrorCatalogue, SweepUnknownGenerator) { expectEntry("SweepUnknownGenerator"); }
 
 // ---- the catalogue against docs/errors.md ----
