@@ -1,8 +1,8 @@
 """Load time and frame rate of viewer pages in headless Chromium (docs/viewer.md, "Measured").
 
 Usage: measure.py PAGE [PAGE ...]  [--runs N] [--seconds S] [--window WxH] [--unthrottled] [--query K=V&...]
-Per page: its size, the load time (navigation start to the first frame drawn, the page's
-data-load-ms, with its parse / decode / build parts) as the median of N openings, and the frame
+Per page: its size, the load time (navigation start to the first frame on screen, the page's
+data-load-ms, with its parse / decode / build / present parts) as the median of N openings, and the frame
 rate while it plays every frame in turn for S seconds (measure=S: each requestAnimationFrame
 draws the next frame; data-fps), with the script's time per frame (data-update-ms).
 --unthrottled plays with Chromium's frame clock off (--disable-gpu-vsync --disable-frame-rate-limit):
