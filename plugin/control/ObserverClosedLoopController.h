@@ -10,6 +10,13 @@ namespace soro {
 
 class ObserverClosedLoopController : public ObserverController {
 public:
+    Attr<double> mismatchGain{this, "mismatchGain", 1.0, "",
+                              "beta: the law sees y = delta_e + d, d the model's mismatch with the measurement filtered, "
+                              "d += beta (y_meas - delta_e - d): the model goes to the goal at the rate mu, its mismatch is "
+                              "corrected at the rate beta (internal model control; for an adaptive observer, whose model fits). "
+                              "1: y = y_meas, Eq. 18 / 23 as they are",
+                              Check().range(0, 1).positive()};
+    double getMismatchGain() const override { return mismatchGain.get(); }
     const Eigen::VectorXd& selectOutput(const ControlContext& context) const override;
 };
 

@@ -41,7 +41,15 @@ void ObserverLaw::calcCommands(const ControlContext& context, std::vector<Actuat
     limited_ = false;
     const double mu = controller_.mu.get(), tolerance = controller_.rankTolerance.get();
     // The error e = y_k - y_d, y_k from the measurement or from the model.
-    Eigen::VectorXd error = controller_.selectOutput(context) - context.goal;
+    Eigen::VectorXd output = controller_.selectOutput(context);
+    if (const double beta = controller_.getMismatchGain(); beta < 1) {
+        // y_k = delta_e,k + d_k, d_k the model's mismatch filtered (ObserverClosedLoopController.h).
+        const Eigen::VectorXd mismatch = output - context.deltaE();
+        if (mismatch_.size() != mismatch.size()) mismatch_ = mismatch;
+        else mismatch_ += beta * (mismatch - mismatch_);
+        output = context.deltaE() + mismatch_;
+    }
+    Eigen::VectorXd error = output - context.goal;
     const int m = context.actuatorCount();
     // The effector weights: rows scaled by S = diag(sqrt(w)) (none when all are 1).
     const Eigen::VectorXd& weights = context.observer.effectorWeight;

@@ -48,9 +48,12 @@ public:
     std::unique_ptr<ControlLaw> makeLaw() const override;
     // y_k as this controller takes it: the measurement (closed loop) or the model (open loop).
     virtual const Eigen::VectorXd& selectOutput(const ControlContext& context) const = 0;
+    // beta of the filtered model mismatch (ObserverClosedLoopController.h); 1: the output as it is.
+    virtual double getMismatchGain() const { return 1.0; }
 };
 
-// The law of one run (no state of its own: it starts from the solver's lambda_k, delta_a,k).
+// The law of one run. It starts from the solver's lambda_k, delta_a,k (no sum of its own); its only
+// state is the filtered model mismatch d of a mismatchGain below 1.
 class ObserverLaw final : public ControlLaw {
 public:
     explicit ObserverLaw(const ObserverController& controller);
@@ -62,6 +65,7 @@ private:
     bool forceMode_ = true;  // mode, parsed once
     bool bounded_ = true;    // tensionDistribution, parsed once
     bool limited_ = false;
+    Eigen::VectorXd mismatch_;  // d (mismatchGain < 1), empty before the first control sample
     // The bounded increment (ObserverController.h) for the wanted step W dlambda = step (W: W_ea
     // with its rows weighted), or minimumNorm when that stays inside the force limits.
     Eigen::VectorXd distributeWithinLimits(const ControlContext& context, const Eigen::MatrixXd& W, const Eigen::VectorXd& step,

@@ -7,6 +7,7 @@
 // mode (Eq. 23), open loop, saturation without wind-up, moving goals and bad scenes.
 #include "ControlBeam.h"
 
+#include "control/ObserverClosedLoopController.h"
 #include "control/ObserverController.h"
 
 #include <Eigen/LU>
@@ -125,6 +126,80 @@ TEST(ObserverControl, OpenLoopEqualsClosedLoopOnTheIdealPlant) {
     EXPECT_NE(closed.controller().getMeasurementSource().describe().find("ideal plant"), std::string::npos);
 }
 
+// ---- The filtered model mismatch (mismatchGain beta < 1, internal model control) ----
+
+namespace {
+
+// The law alone in a loop on the linear model of Eq. 7 with W_ea = W (3 x 3, invertible): the
+// model delta_e_{k+1} = delta_e_k + W dlambda_k; the robot's rows y = delta_e_0 + G (delta_e -
+// delta_e_0) + b (a gain error G, a constant offset b: what a fixed model misses). Returns
+// |y_k - y_d| per sample.
+std::vector<double> runMismatchLoop(double mu, double beta, const Eigen::Matrix3d& G, const Eigen::Vector3d& b, int samples,
+                                    std::vector<Eigen::VectorXd>* commands = nullptr) {
+    ObserverClosedLoopController controller;
+    controller.mu.parse(formatValue(mu));
+    controller.mismatchGain.parse(formatValue(beta));
+    ObserverLaw law(controller);
+    ConstraintSpace space;
+    Eigen::Matrix3d W;
+    W << 2.0, 0.3, 0.0, 0.1, 1.0, -0.2, 0.0, 0.4, 0.5;
+    space.Wea = W;
+    space.Waa = Eigen::Matrix3d::Identity();
+    space.deltaA = space.lambda = Eigen::Vector3d::Zero();
+    space.deltaE = Eigen::Vector3d(1, 2, 3);
+    space.effectorWeight = Eigen::Vector3d::Ones();
+    space.saturated.assign(3, false);
+    const Eigen::VectorXd rest = space.deltaE, goal = Eigen::Vector3d(1.5, 1.0, 3.2);
+    const std::vector<ActuatorLimits> limits(3, {-1e9, 1e9, -1e9, 1e9, 1e9});
+    std::vector<ActuatorCommand> out(3);
+    std::vector<double> errors;
+    for (int k = 0; k < samples; ++k) {
+        const Eigen::VectorXd y = rest + G * (space.deltaE - rest) + b;
+        errors.push_back((y - goal).norm());
+        law.calcCommands({k, 0.01 * k, 0.01, EffectorMeasurement{0.01 * k, y}, goal, space, limits}, out);
+        Eigen::VectorXd lambda(3);
+        for (int i = 0; i < 3; ++i) lambda[i] = out[i].value;
+        if (commands) commands->push_back(lambda);
+        space.deltaE += W * (lambda - space.lambda);
+        space.lambda = lambda;
+    }
+    return errors;
+}
+
+}  // namespace
+
+TEST(ObserverControl, MismatchGainFiltersTheModelsMismatch) {
+    const Eigen::Vector3d b(0.5, -0.2, 0.3);
+    // An exact model up to a constant offset: d is the offset from the first sample on (d_0 = the
+    // first mismatch), so the robot contracts by exactly 1 - mu whatever beta (20 samples, as below).
+    for (double beta : {0.05, 0.12, 0.5}) {
+        const std::vector<double> e = runMismatchLoop(0.5, beta, Eigen::Matrix3d::Identity(), b, 40);
+        for (size_t k = 1; k < 20; ++k) EXPECT_NEAR(e[k] / e[k - 1], 0.5, 1e-9) << beta << " " << k;
+        EXPECT_LT(e.back(), 1e-10);
+    }
+    // The first two commands by hand: d_0 = m_0 = b; after the first step the mismatch m_1 = b + (G -
+    // I) W dlambda_0, and d_1 = d_0 + beta (m_1 - d_0).
+    Eigen::Matrix3d G = Eigen::Vector3d(1.3, 0.8, 1.1).asDiagonal();
+    Eigen::Matrix3d W;
+    W << 2.0, 0.3, 0.0, 0.1, 1.0, -0.2, 0.0, 0.4, 0.5;
+    const Eigen::Vector3d rest(1, 2, 3), goal(1.5, 1.0, 3.2);
+    const double mu = 0.5, beta = 0.12;
+    std::vector<Eigen::VectorXd> commands;
+    runMismatchLoop(mu, beta, G, b, 2, &commands);
+    const Eigen::Vector3d lambda0 = -mu * W.inverse() * (rest + b - goal);
+    EXPECT_LT((commands[0] - lambda0).norm(), 1e-12);
+    const Eigen::Vector3d model1 = rest + W * lambda0, m1 = (G - Eigen::Matrix3d::Identity()) * (model1 - rest) + b;
+    const Eigen::Vector3d d1 = b + beta * (m1 - b);
+    EXPECT_LT((commands[1] - (lambda0 - mu * W.inverse() * (model1 + d1 - goal))).norm(), 1e-12);
+    // A gain error too: offset-free (the filtered mismatch is an integral action), to the goal.
+    const std::vector<double> e = runMismatchLoop(0.5, 0.12, G, b, 400);
+    EXPECT_LT(e.back(), 1e-9);
+    // beta = 1 is Eq. 18 with the measurement: the robot's error contracts by 1 - mu G per row.
+    // (20 samples: below 1e-6 mm the round-off of the rows, 1e-16 mm, shows in the ratios.)
+    const std::vector<double> eq18 = runMismatchLoop(0.5, 1.0, Eigen::Matrix3d::Identity(), b, 20);
+    for (size_t k = 1; k < eq18.size(); ++k) EXPECT_NEAR(eq18[k] / eq18[k - 1], 0.5, 1e-9) << k;
+}
+
 // ---- Goals in a run ----
 
 TEST(ObserverControl, EffectorGoalByDataLink) {
@@ -220,6 +295,8 @@ TEST(ObserverControl, BadAttributes) {
     expect(R"(<ObserverClosedLoopController name="controller" mu="0"/>)", "mu=", "attribute 'mu'");
     expect(R"(<ObserverClosedLoopController name="controller" mu="-0.5"/>)", "mu=", "attribute 'mu'");
     expect(R"(<OpenLoopController name="controller" mode="velocity"/>)", "mode=", "attribute 'mode'");
+    expect(R"(<ObserverClosedLoopController name="controller" mismatchGain="0"/>)", "mismatchGain=", "attribute 'mismatchGain'");
+    expect(R"(<ObserverClosedLoopController name="controller" mismatchGain="1.5"/>)", "mismatchGain=", "attribute 'mismatchGain'");
     expect(R"(<EffectorGoal name="goal" position="100 5 5  100 5 6"/><ObserverClosedLoopController name="controller" goal="@goal"/>)",
            "goal=\"@goal\"", "EffectorGoal 'goal' gives 2 positions, but ConstraintSolver 'constraints' has 1 effector points");
     expect(R"(<ObserverClosedLoopController name="controller" goal="@constraints"/>)", "goal=", "expected a Goal");
