@@ -3,6 +3,7 @@ target_sources(soro PRIVATE
   Component.cpp
   ComponentDocs.cpp
   Diagnostics.cpp
+  ElementReader.cpp
   Plugin.cpp
   Registry.cpp
   Scene.cpp

@@ -1,5 +1,6 @@
 #include "core/Scene.h"
 
+#include "core/ElementReader.h"
 #include "core/OutputWriter.h"
 
 #include "core/RequiredPlugin.h"
@@ -155,21 +156,17 @@ private:
                 kept.push_back(std::move(child));
                 continue;
             }
-            if (!child.children.empty()) throw SceneError(child.children.front().location, "Set: takes no child elements");
-            for (const AttributeDesc& a : child.attributes)
-                if (a.name != "path" && a.name != "value")
-                    throw SceneError(a.location, "Set: unknown attribute '" + a.name + "'" + didYouMean(a.name, {"path", "value"}));
-            const AttributeDesc* path = child.findAttribute("path");
-            const AttributeDesc* value = child.findAttribute("value");
-            if (!path || !value) throw SceneError(child.location, std::string("Set: missing required attribute '") + (path ? "value" : "path") + "'");
-            sets.push_back({path->value, value->value, value->location, path->location});
+            const ElementReader set(child, {"path", "value"});
+            if (!child.children.empty()) throw SceneError(child.children.front().location, "<Set>: takes no child elements");
+            const AttributeDesc &path = set.given("path"), &value = set.given("value");  // the value may be empty (an empty list)
+            sets.push_back({path.value, value.value, value.location, path.location});
         }
         root.children = std::move(kept);
         return sets;
     }
     static void rejectNestedSets(const ElementDesc& element) {
         for (const ElementDesc& child : element.children) {
-            if (child.tag == "Set") throw SceneError(child.location, "Set: only as a child of the root <Node> (its path starts there)");
+            if (child.tag == "Set") throw SceneError(child.location, "<Set>: only as a child of the root <Node> (its path starts there)");
             rejectNestedSets(child);
         }
     }

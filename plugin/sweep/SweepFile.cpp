@@ -1,6 +1,7 @@
 #include "sweep/SweepFile.h"
 
 #include "core/Diagnostics.h"
+#include "core/ElementReader.h"
 #include "core/XmlReader.h"
 
 #include <algorithm>
@@ -18,78 +19,6 @@ namespace soro::sweep {
 namespace fs = std::filesystem;
 
 namespace {
-
-// The attributes of one element, read once each; unknown ones are errors with suggestions.
-class ElementReader {
-public:
-    ElementReader(const ElementDesc& element, std::vector<std::string> known) : element_(element), known_(std::move(known)) {
-        for (const AttributeDesc& a : element.attributes)
-            if (std::find(known_.begin(), known_.end(), a.name) == known_.end())
-                throw SceneError(a.location, "<" + element.tag + ">: unknown attribute '" + a.name + "'" + didYouMean(a.name, known_) +
-                                                 " (attributes: " + join(known_) + ")");
-    }
-
-    const AttributeDesc* find(const std::string& name) const { return element_.findAttribute(name); }
-    std::string text(const std::string& name, const std::string& fallback = "") const {
-        const AttributeDesc* a = find(name);
-        return a ? a->value : fallback;
-    }
-    std::string required(const std::string& name) const {
-        const AttributeDesc* a = find(name);
-        if (!a || a->value.empty()) throw SceneError(element_.location, "<" + element_.tag + ">: missing required attribute '" + name + "'");
-        return a->value;
-    }
-    std::optional<double> number(const std::string& name) const {
-        const AttributeDesc* a = find(name);
-        if (!a) return std::nullopt;
-        std::optional<double> v = parseNumber(a->value);
-        if (!v) throw SceneError(a->location, "<" + element_.tag + ">: attribute '" + name + "': expected a number, got '" + a->value + "'");
-        return v;
-    }
-    long integer(const std::string& name, long fallback, long least, long most = std::numeric_limits<int>::max()) const {
-        const AttributeDesc* a = find(name);
-        if (!a) return fallback;
-        long v = 0;
-        auto [end, ec] = std::from_chars(a->value.data(), a->value.data() + a->value.size(), v);
-        if (ec != std::errc() || end != a->value.data() + a->value.size())
-            throw SceneError(a->location, "<" + element_.tag + ">: attribute '" + name + "': expected an integer, got '" + a->value + "'");
-        if (v < least)
-            throw SceneError(a->location, "<" + element_.tag + ">: attribute '" + name + "': must be at least " + std::to_string(least) +
-                                              ", got " + a->value);
-        if (v > most)
-            throw SceneError(a->location, "<" + element_.tag + ">: attribute '" + name + "': must be at most " + std::to_string(most) +
-                                              ", got " + a->value);
-        return v;
-    }
-    double positive(const std::string& name, double fallback) const {
-        std::optional<double> v = number(name);
-        if (v && !(*v > 0)) throw SceneError(find(name)->location, "<" + element_.tag + ">: attribute '" + name + "': must be > 0, got " + find(name)->value);
-        return v.value_or(fallback);
-    }
-    SourceLocation where(const std::string& name) const {
-        const AttributeDesc* a = find(name);
-        return a ? a->location : element_.location;
-    }
-
-    static std::optional<double> parseNumber(const std::string& text) {
-        size_t b = text.find_first_not_of(" \t\n");
-        size_t e = text.find_last_not_of(" \t\n");
-        if (b == std::string::npos) return std::nullopt;
-        double v = 0;
-        auto [end, ec] = std::from_chars(text.data() + b, text.data() + e + 1, v);
-        if (ec != std::errc() || end != text.data() + e + 1 || !std::isfinite(v)) return std::nullopt;
-        return v;
-    }
-    static std::string join(const std::vector<std::string>& names) {
-        std::string s;
-        for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
-        return s;
-    }
-
-private:
-    const ElementDesc& element_;
-    std::vector<std::string> known_;
-};
 
 // Levels written as "1 2 3" (numbers) or "a b c; d e f" (texts separated by ';').
 std::vector<std::string> splitLevels(const std::string& text) {

@@ -8,13 +8,8 @@
     <Value name="initialTension" value="580"/>
     <Include file="include/observer.xml"/>
     <Include file="include/plant.xml"/>
-    <!-- The adaptive model knows the robot's weight, so it and the servos share their cables' zero
-         (the rest length): the servos take the model's displacements as they are (calibrate
-         "false"), not offset by where each stood at the first command, which would keep the
-         model's cable lengths of that sample's estimate while its stiffness changes (on the 30%
-         softer plant the model then needs 11 mm more cable than the offset gives it, and the
-         estimate runs to its bound); and the model's cables get the servos' travel on the softer
-         plants (80 mm, include/observer.xml). docs/control.md, "The adaptive observer". -->
+    <!-- The model and the servos share the cables' zero (calibrate "false"), and its cables get the
+         servos' travel (80 mm): docs/control.md, "The cables' zero". -->
     <Set path="Plant/servos.calibrate" value="false"/>
     <Set path="Observer/cableStroke.value" value="80"/>
     <Node name="Control">

@@ -151,11 +151,11 @@ TEST(Scene, SetChangesAnAttributeOfAnIncludedPart) {
               bad + ":3:10: error: no element named 'bobb' in 'Arm' (did you mean 'bob'?)");
     EXPECT_EQ(errorOf("    <Set path=\"Arm/bob.mass\" value=\"heavy\"/>\n"),
               bad + ":3:30: error: RigidBody 'bob': attribute 'mass': expected a number, got 'heavy'");
-    EXPECT_EQ(errorOf("    <Set path=\"Arm/bob.mass\"/>\n"), bad + ":3:5: error: Set: missing required attribute 'value'");
+    EXPECT_EQ(errorOf("    <Set path=\"Arm/bob.mass\"/>\n"), bad + ":3:5: error: <Set>: missing required attribute 'value'");
     EXPECT_EQ(errorOf("    <Set path=\"Arm/bob.mass\" value=\"2\" vlaue=\"3\"/>\n"),
-              bad + ":3:40: error: Set: unknown attribute 'vlaue' (did you mean 'value'?)");
+              bad + ":3:40: error: <Set>: unknown attribute 'vlaue' (did you mean 'value'?) (attributes: path, value)");
     EXPECT_EQ(errorOf("    <Node name=\"N\">\n        <Set path=\"Arm/bob.mass\" value=\"2\"/>\n    </Node>\n"),
-              bad + ":4:9: error: Set: only as a child of the root <Node> (its path starts there)");
+              bad + ":4:9: error: <Set>: only as a child of the root <Node> (its path starts there)");
 }
 
 TEST(Scene, UnnamedComponentsAreNumbered) {
