@@ -27,9 +27,9 @@ const AttributeDesc& ElementReader::given(const std::string& name) const {
 }
 
 std::string ElementReader::required(const std::string& name) const {
-    const AttributeDesc* a = find(name);
-    if (!a || a->value.empty()) throw SceneError(element_.location, prefix() + "missing required attribute '" + name + "'");
-    return a->value;
+    const AttributeDesc& a = given(name);
+    if (a.value.empty()) throw SceneError(element_.location, prefix() + "missing required attribute '" + name + "'");
+    return a.value;
 }
 
 std::optional<double> ElementReader::number(const std::string& name) const {

@@ -130,6 +130,10 @@ TEST(ObserverControl, OpenLoopEqualsClosedLoopOnTheIdealPlant) {
 
 namespace {
 
+// The loop's model: W_ea, the effector rows at rest and the goal (mm).
+const Eigen::Matrix3d kMismatchW = (Eigen::Matrix3d() << 2.0, 0.3, 0.0, 0.1, 1.0, -0.2, 0.0, 0.4, 0.5).finished();
+const Eigen::Vector3d kMismatchRest(1, 2, 3), kMismatchGoal(1.5, 1.0, 3.2);
+
 // The law alone in a loop on the linear model of Eq. 7 with W_ea = W (3 x 3, invertible): the
 // model delta_e_{k+1} = delta_e_k + W dlambda_k; the robot's rows y = delta_e_0 + G (delta_e -
 // delta_e_0) + b (a gain error G, a constant offset b: what a fixed model misses). Returns
@@ -141,15 +145,14 @@ std::vector<double> runMismatchLoop(double mu, double beta, const Eigen::Matrix3
     controller.mismatchGain.parse(formatValue(beta));
     ObserverLaw law(controller);
     ConstraintSpace space;
-    Eigen::Matrix3d W;
-    W << 2.0, 0.3, 0.0, 0.1, 1.0, -0.2, 0.0, 0.4, 0.5;
+    const Eigen::Matrix3d& W = kMismatchW;
     space.Wea = W;
     space.Waa = Eigen::Matrix3d::Identity();
     space.deltaA = space.lambda = Eigen::Vector3d::Zero();
-    space.deltaE = Eigen::Vector3d(1, 2, 3);
+    space.deltaE = kMismatchRest;
     space.effectorWeight = Eigen::Vector3d::Ones();
     space.saturated.assign(3, false);
-    const Eigen::VectorXd rest = space.deltaE, goal = Eigen::Vector3d(1.5, 1.0, 3.2);
+    const Eigen::VectorXd rest = kMismatchRest, goal = kMismatchGoal;
     const std::vector<ActuatorLimits> limits(3, {-1e9, 1e9, -1e9, 1e9, 1e9});
     std::vector<ActuatorCommand> out(3);
     std::vector<double> errors;
@@ -180,9 +183,8 @@ TEST(ObserverControl, MismatchGainFiltersTheModelsMismatch) {
     // The first two commands by hand: d_0 = m_0 = b; after the first step the mismatch m_1 = b + (G -
     // I) W dlambda_0, and d_1 = d_0 + beta (m_1 - d_0).
     Eigen::Matrix3d G = Eigen::Vector3d(1.3, 0.8, 1.1).asDiagonal();
-    Eigen::Matrix3d W;
-    W << 2.0, 0.3, 0.0, 0.1, 1.0, -0.2, 0.0, 0.4, 0.5;
-    const Eigen::Vector3d rest(1, 2, 3), goal(1.5, 1.0, 3.2);
+    const Eigen::Matrix3d& W = kMismatchW;
+    const Eigen::Vector3d &rest = kMismatchRest, &goal = kMismatchGoal;
     const double mu = 0.5, beta = 0.12;
     std::vector<Eigen::VectorXd> commands;
     runMismatchLoop(mu, beta, G, b, 2, &commands);
