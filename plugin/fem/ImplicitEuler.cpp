@@ -79,6 +79,14 @@ void ImplicitEuler::addMassAndDamping(double h, double stiffnessFactor) {
     }
 }
 
+double ImplicitEuler::addDampingStiffness(const Eigen::VectorXd& x, double h) {
+    if (!settings_.positiveDamping || settings_.rayleighStiffness == 0) return 1.0 + settings_.rayleighStiffness / h;
+    if (!dampingStiffness_) dampingStiffness_ = std::make_unique<SparseAssembler>(A_);
+    model_.assembleStiffness(x, 1.0, *dampingStiffness_, true);
+    A_.addScaled(settings_.rayleighStiffness / h, *dampingStiffness_);
+    return 1.0;
+}
+
 void ImplicitEuler::calcInternalForce(const Eigen::VectorXd& x, Eigen::VectorXd& f) const {
     if (factoredAt_.size() == x.size() && factoredAt_ == x) f = forceAtFactor_;
     else model_.calcInternalForce(x, f);
@@ -120,12 +128,14 @@ void ImplicitEuler::factorSystem(const Eigen::VectorXd& x, double h, double stif
 
 void ImplicitEuler::factorAt(const Eigen::VectorXd& x, double h) {
     factoredAt_.resize(0);
+    double stiffnessFactor = 1;
     try {
         model_.assembleStiffnessAndForce(x, A_, forceAtFactor_);
+        stiffnessFactor = addDampingStiffness(x, h);
     } catch (const InvertedElementError& e) {
         throw NewtonError(std::string("implicit Euler: ") + e.what(), {});
     }
-    factorSystem(x, h, 1.0 + settings_.rayleighStiffness / h, {});
+    factorSystem(x, h, stiffnessFactor, {});
     factoredAt_ = x;
 }
 
@@ -155,8 +165,10 @@ void ImplicitEuler::step(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::Ve
     // The linearized step: A(x_n) dx = R(x_n) = f_ext + f_int(x_n) + M v_n / h.
     Eigen::VectorXd f, R;
     NewtonReport report;
+    double stiffnessFactor = 1;
     try {
         model_.assembleStiffnessAndForce(x, A_, f);
+        stiffnessFactor = addDampingStiffness(x, h);
     } catch (const InvertedElementError& e) {
         throw NewtonError(std::string("implicit Euler: ") + e.what(), report);
     }
@@ -166,7 +178,7 @@ void ImplicitEuler::step(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::Ve
     model_.zeroFixed(R);
     report.residualHistory.push_back(R.norm());
     report.iterations = 1;
-    factorSystem(x, h, 1.0 + settings_.rayleighStiffness / h, report);
+    factorSystem(x, h, stiffnessFactor, report);
     const Eigen::VectorXd dx = solver_.solve(R);
     v = dx / h;
     model_.zeroFixed(v);
@@ -187,7 +199,7 @@ public:
         const Eigen::VectorXd u = x - x_;
         R += fext_ - e_.applyMass(massFactor_ * u) + Mv_ / h_;
         if (!e_.pointMasses_.empty()) R -= e_.applyPointMasses(u / (h_ * h_));
-        if (dampingFactor_ != 0) R -= dampingFactor_ * applyStartStiffness(u);
+        if (dampingFactor_ != 0) R -= dampingFactor_ * applyDampingStiffness(u);
         e_.addFollowerForce(x, R);
         e_.model_.zeroFixed(R);
     }
@@ -202,7 +214,7 @@ public:
         if (!e_.pointMasses_.empty()) inertia += 0.5 * u.dot(e_.applyPointMasses(u)) / (h_ * h_);
         const double momentum = u.dot(Mv_) / h_;
         double damping = 0;
-        if (dampingFactor_ != 0) damping = 0.5 * dampingFactor_ * u.dot(applyStartStiffness(u));
+        if (dampingFactor_ != 0) damping = 0.5 * dampingFactor_ * u.dot(applyDampingStiffness(u));
         const double follower = e_.follower_.isEmpty() ? 0.0 : e_.follower_.calcPotential(x);
         magnitude = std::abs(W) + fext_.cwiseAbs().dot(x.cwiseAbs()) + std::abs(inertia) + std::abs(momentum) + std::abs(damping) +
                     std::abs(follower);
@@ -215,7 +227,12 @@ public:
         if (x == x_) {
             e_.A_.setZero();
             e_.A_.addScaled(1.0, *e_.startStiffness_);
-            e_.factorSystem(x, h_, 1.0 + dampingFactor_, report);
+            if (e_.settings_.positiveDamping) {
+                if (dampingFactor_ != 0) e_.A_.addScaled(dampingFactor_, e_.getDampingStiffness());
+                e_.factorSystem(x, h_, 1.0, report);
+            } else {
+                e_.factorSystem(x, h_, 1.0 + dampingFactor_, report);
+            }
             return;
         }
         try {
@@ -223,7 +240,7 @@ public:
         } catch (const InvertedElementError& error) {
             throw NewtonError(std::string("implicit Euler: ") + error.what(), report);
         }
-        if (dampingFactor_ != 0) e_.A_.addScaled(dampingFactor_, *e_.startStiffness_);
+        if (dampingFactor_ != 0) e_.A_.addScaled(dampingFactor_, e_.getDampingStiffness());
         e_.factorSystem(x, h_, 1.0, report);
     }
     void solveTangent(const Eigen::VectorXd& R, Eigen::VectorXd& dx) override { dx = e_.solver_.solve(R); }
@@ -232,16 +249,16 @@ public:
         e_.model_.calcForceDerivative(x, v, Jv);
         Jv = e_.applyMass(massFactor_ * v) - Jv;
         if (!e_.pointMasses_.empty()) Jv += e_.applyPointMasses(v / (h_ * h_));
-        if (dampingFactor_ != 0) Jv += dampingFactor_ * applyStartStiffness(v);
+        if (dampingFactor_ != 0) Jv += dampingFactor_ * applyDampingStiffness(v);
         e_.addFollowerStiffnessProduct(x, v, Jv);
         e_.model_.zeroFixed(Jv);
         return true;
     }
 
 private:
-    // K(x_n) u
-    Eigen::VectorXd applyStartStiffness(const Eigen::VectorXd& u) const {
-        Eigen::VectorXd Ku = e_.startStiffness_->getUpperView().selfadjointView<Eigen::Upper>() * u;
+    // K_D(x_n) u, the damping's stiffness (K(x_n), or K+(x_n) with positiveDamping)
+    Eigen::VectorXd applyDampingStiffness(const Eigen::VectorXd& u) const {
+        Eigen::VectorXd Ku = e_.getDampingStiffness().getUpperView().selfadjointView<Eigen::Upper>() * u;
         return Ku;
     }
     ImplicitEuler& e_;
@@ -251,10 +268,14 @@ private:
 };
 
 void ImplicitEuler::stepNewton(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& fext, double h) {
-    // K(x_n), for the damping of the whole step and the first tangent.
+    // K(x_n), for the damping of the whole step (K+(x_n) with positiveDamping) and the first tangent.
     if (!startStiffness_) startStiffness_ = std::make_unique<SparseAssembler>(A_);
     try {
         model_.assembleStiffness(x, 1.0, *startStiffness_);
+        if (settings_.positiveDamping) {
+            if (!dampingStiffness_) dampingStiffness_ = std::make_unique<SparseAssembler>(A_);
+            model_.assembleStiffness(x, 1.0, *dampingStiffness_, true);
+        }
     } catch (const InvertedElementError& e) {
         throw NewtonError(std::string("implicit Euler: ") + e.what(), {});
     }

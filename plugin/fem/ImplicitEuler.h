@@ -20,6 +20,11 @@
 // tangent (addPositiveStiffness) in place of K(x): (1/h^2 + alpha/h) M + (1 + beta/h) K+(x);
 // getPositiveTangentFactorizations() counts those. Still not positive definite (a free node
 // without mass or stiffness): NewtonError.
+// positiveDamping: the damping's stiffness is the force fields' positive tangent K+(x_n) (R K0 R^T
+// for the corotational fields), D = alpha M + beta K+(x_n), in A, J, R and Phi in place of K(x_n).
+// The exact tangent of formulation="energy" is indefinite under compression (its stress terms),
+// and v.D v < 0 there puts energy into the body at every step: the paper plant's sway
+// (docs/solvers.md, "Damping on the exact tangent").
 // A follower load (setFollowerLoad: a cavity's pressure) adds its f(x) to R at the configuration of
 // each residual and its stiffness K_f(x) = -df/dx to A (or J) at that of each factorization.
 // Fixed DOFs keep x and have v = 0.
@@ -68,6 +73,7 @@ struct ImplicitEulerSettings {
     double rayleighMass = 0.0;       // alpha, 1/s
     double rayleighStiffness = 0.0;  // beta, s
     int newtonIterations = 1;
+    bool positiveDamping = false;    // beta K+(x_n) in D instead of beta K(x_n)
     double residualTolerance = 1e-10;
 };
 
@@ -112,6 +118,11 @@ private:
     // factors it; where that is not positive definite, factors (1/h^2 + alpha/h) M + (1 + beta/h)
     // K+(x) instead (without K_f). Throws NewtonError.
     void factorSystem(const Eigen::VectorXd& x, double h, double stiffnessFactor, const NewtonReport& report);
+    // With A_ = K(x): adds (beta/h) K+(x) for positiveDamping and returns the stiffness factor left
+    // for addMassAndDamping (1), else returns 1 + beta/h (the damping on K(x) itself).
+    double addDampingStiffness(const Eigen::VectorXd& x, double h);
+    // The damping's stiffness at x_n of the Newton step: K+(x_n) or K(x_n).
+    const SparseAssembler& getDampingStiffness() const { return settings_.positiveDamping ? *dampingStiffness_ : *startStiffness_; }
     // The globalized Newton step (newtonIterations > 1).
     void stepNewton(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& fext, double h);
     // sum over the point masses of M_p u (3n).
@@ -132,6 +143,7 @@ private:
     FollowerLoad follower_;
     NodeBlockCache followerSlots_;  // where K_f's blocks go in A_
     std::unique_ptr<SparseAssembler> startStiffness_;  // K(x_n) of the Newton step (its damping)
+    std::unique_ptr<SparseAssembler> dampingStiffness_;  // K+(x_n) with positiveDamping
     int positiveTangentFactorizations_ = 0;
 };
 

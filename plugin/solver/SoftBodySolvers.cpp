@@ -184,6 +184,7 @@ private:
         settings.rayleighMass = s.rayleighMass.get();
         settings.rayleighStiffness = s.rayleighStiffness.get();
         settings.newtonIterations = s.newtonIterations.get();
+        settings.positiveDamping = s.dampingStiffness.get() == "positive";
         return settings;
     }
     const EulerImplicitSolver& solver_;
@@ -222,6 +223,7 @@ std::unique_ptr<SoftBodyStepper> StaticSolver::makeStepper(double) const { retur
 void EulerImplicitSolver::init(Scene& scene) {
     SoftBodySolver::init(scene);
     if (!getModel().hasMass()) fail("a dynamic soft body needs a mass in its node (UniformMass or MeshMatrixMass)");
+    if (dampingStiffness.isSet() && rayleighStiffness.get() == 0) fail(dampingStiffness, "has no effect unless rayleighStiffness > 0");
 }
 
 std::unique_ptr<SoftBodyStepper> EulerImplicitSolver::makeStepper(double dt) const {

@@ -340,3 +340,109 @@ TEST(DynamicsValidation, PointMassEqualsALumpedMassAlongItsDirection) {
     bad.direction = fem::Vec3(0, 0, 2);
     EXPECT_THROW(euler.setPointMasses({bad}), std::invalid_argument);
 }
+
+namespace {
+
+// K (tangent) or K+ (the force field's positive tangent) of the beam at x, dense.
+Eigen::MatrixXd denseStiffness(const BoxBeam& beam, const Eigen::VectorXd& x, bool positive) {
+    DenseSink sink;
+    sink.K = Eigen::MatrixXd::Zero(x.size(), x.size());
+    if (positive) beam.field->addPositiveStiffness(x, sink);
+    else beam.field->addStiffness(x, sink);
+    return sink.K;
+}
+
+}  // namespace
+
+// Reference: the energy balance of a converged backward-Euler step (above) with the damping,
+//   E1 - E0 = -1/2 |v1 - v0|_M^2 - [W(x0) - W(x1) - grad W(x1).(x0 - x1)] - h v1.D v1,
+// so the damping's share, h v1.D v1 = (beta/h) u.K_D(x0) u (alpha = 0, u = x1 - x0), is measured
+// from the energies and compared with K_D computed on its own: K(x0) by default, the positive
+// tangent R K0 R^T with positiveDamping, whose share is never negative: that damping only takes
+// energy out. A large bending under a tip load, polar corotational (formulation energy).
+TEST(DynamicsValidation, DampingTakesItsShareOfTheEnergyWithTheStiffnessItNames) {
+    const double h = 0.002, beta = 0.01;
+    for (const bool positive : {false, true}) {
+        BoxBeam beam(true, 20.0);
+        fem::ImplicitEulerSettings settings;
+        settings.newtonIterations = 20;
+        settings.residualTolerance = 1e-11;
+        settings.rayleighStiffness = beta;
+        settings.positiveDamping = positive;
+        fem::ImplicitEuler euler(beam.model, settings);
+        Eigen::VectorXd x = beam.rest, v = Eigen::VectorXd::Zero(x.size());
+        double worst = 0, largestShare = 0, smallestPositiveEigenvalue = INFINITY;
+        for (int k = 0; k < 60; ++k) {
+            const Eigen::VectorXd x0 = x, v0 = v;
+            const double E0 = euler.calcTotalEnergy(x0, v0, beam.tipLoad);
+            const Eigen::MatrixXd KD = denseStiffness(beam, x0, positive);
+            euler.step(x, v, beam.tipLoad, h);
+            const Eigen::VectorXd u = x - x0, dv = v - v0;
+            Eigen::VectorXd f1 = Eigen::VectorXd::Zero(x.size());
+            beam.model.calcInternalForce(x, f1);
+            const double measured = -(euler.calcTotalEnergy(x, v, beam.tipLoad) - E0 + 0.5 * dv.dot(euler.applyMass(dv)) -
+                                      (beam.model.calcStrainEnergy(x) - beam.model.calcStrainEnergy(x0) + f1.dot(u)));
+            const double expected = beta / h * u.dot(KD * u);
+            worst = std::max(worst, std::abs(measured - expected));
+            largestShare = std::max(largestShare, std::abs(expected));
+            if (positive && k % 20 == 0) {
+                const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(0.5 * (KD + KD.transpose()));
+                smallestPositiveEigenvalue = std::min(smallestPositiveEigenvalue, eigen.eigenvalues()[0] / eigen.eigenvalues().cwiseAbs().maxCoeff());
+            }
+            if (positive) EXPECT_GE(expected, 0) << "step " << k;
+        }
+        std::printf("  damping on %s: its share of the energy per step up to %.4e nJ, measured from the balance within %.2e\n",
+                    positive ? "K+ (positive)" : "K (tangent)", largestShare, worst);
+        EXPECT_GT(largestShare, 0.0);
+        EXPECT_LT(worst, 1e-6 * largestShare);
+        if (positive) EXPECT_GT(smallestPositiveEigenvalue, -1e-12);  // K+ positive semi-definite (relative)
+    }
+}
+
+// Reference: a second computation. One linearized step with positiveDamping is the dense solve of
+//   [(1/h^2 + alpha/h) M + K(x0) + (beta/h) K+(x0)] dx = f_ext + f_int(x0) + M v0 / h
+// on the free DOFs, with the factor held (stepWithHeldFactor after factorAt) and without.
+TEST(DynamicsValidation, PositiveDampingLinearizedStepIsTheDenseSolve) {
+    const double h = 0.005, alpha = 0.5, beta = 0.02;
+    BoxBeam beam(true, 20.0);
+    fem::ImplicitEulerSettings settings;
+    settings.rayleighMass = alpha;
+    settings.rayleighStiffness = beta;
+    settings.positiveDamping = true;
+    // A bent state with a velocity: 30 steps of the same scheme.
+    fem::ImplicitEuler euler(beam.model, settings);
+    Eigen::VectorXd x = beam.rest, v = Eigen::VectorXd::Zero(x.size());
+    for (int k = 0; k < 30; ++k) euler.step(x, v, beam.tipLoad, h);
+    const int n = static_cast<int>(x.size());
+    Eigen::VectorXd f = Eigen::VectorXd::Zero(n);
+    beam.model.calcInternalForce(x, f);
+    const Eigen::VectorXd M = beam.model.lumpedMass;
+    Eigen::MatrixXd A = denseStiffness(beam, x, false) + beta / h * denseStiffness(beam, x, true);
+    A.diagonal() += (1 / (h * h) + alpha / h) * M;
+    Eigen::VectorXd R = beam.tipLoad + f + M.cwiseProduct(v) / h;
+    std::vector<int> freeDofs;
+    for (int i = 0; i < n; ++i)
+        if (std::find(beam.model.fixedDofs.begin(), beam.model.fixedDofs.end(), i) == beam.model.fixedDofs.end()) freeDofs.push_back(i);
+    const int m = static_cast<int>(freeDofs.size());
+    Eigen::MatrixXd Af(m, m);
+    Eigen::VectorXd Rf(m);
+    for (int a = 0; a < m; ++a) {
+        Rf[a] = R[freeDofs[a]];
+        for (int b = 0; b < m; ++b) Af(a, b) = A(freeDofs[a], freeDofs[b]);
+    }
+    const Eigen::VectorXd dxf = Af.ldlt().solve(Rf);
+    Eigen::VectorXd expected = x;
+    for (int a = 0; a < m; ++a) expected[freeDofs[a]] += dxf[a];
+
+    Eigen::VectorXd xStep = x, vStep = v, xHeld = x, vHeld = v;
+    euler.step(xStep, vStep, beam.tipLoad, h);
+    fem::ImplicitEuler held(beam.model, settings);
+    held.factorAt(xHeld, h);
+    held.stepWithHeldFactor(xHeld, vHeld, beam.tipLoad, h);
+    const double scale = dxf.cwiseAbs().maxCoeff();
+    std::printf("  linearized step with the positive damping: |dx| %.4e mm, against the dense solve %.2e (step), %.2e (held factor)\n", scale,
+                (xStep - expected).cwiseAbs().maxCoeff(), (xHeld - expected).cwiseAbs().maxCoeff());
+    EXPECT_GT(scale, 1e-3);
+    EXPECT_LT((xStep - expected).cwiseAbs().maxCoeff(), 1e-9 * scale);
+    EXPECT_LT((xHeld - expected).cwiseAbs().maxCoeff(), 1e-9 * scale);
+}
