@@ -7,11 +7,11 @@
      - other constants: E = 207 kPa (15% stiffer), nu = 0.42;
      - gravity (the root's, -9810 mm/s^2 along z) and dynamics: backward Euler at the scene's dt
        (10 ms, three steps per control sample of 30 ms) with Rayleigh damping (2 1/s on M, 0.02 s
-       on the positive tangent R K0 R^T: on the exact tangent, indefinite where the cables
-       compress the legs, the damping put energy in and the top swayed by 4 mm under constant
-       servo targets: docs/solvers.md, "Damping on the exact tangent"); the operator is
-       refactored every 10 steps or when a node moved 0.5 mm since (ConstraintSolver refactorEvery
-       / refactorDisplacement);
+       on K; on this exact tangent, indefinite where the cables compress the legs, the damping
+       puts energy in and the top swings under constant servo targets: docs/solvers.md, "Damping
+       on the exact tangent"; dampingStiffness="positive" stops it, not yet taken here because it
+       moves the figures of docs/control.md, which are to be remeasured with it); the operator is refactored every 10 steps or when a node moved 0.5 mm since
+       (ConstraintSolver refactorEvery / refactorDisplacement);
      - servo-driven cables (ServoCablePlant): the controller's commands are displacement targets,
        followed at most 1 mm per step (100 mm/s); before control starts the cables hold the
        scene's initialTension by force, and the servos take that position as their zero
@@ -29,7 +29,7 @@
     <UniformMass name="mass" totalMass="0.5"/>
     <BoxROI name="base" box="-16 -16 -41 16 16 46"/>
     <FixedConstraint name="fixed" indices="@base.indices"/>
-    <EulerImplicitSolver name="solver" rayleighMass="2" rayleighStiffness="0.02" dampingStiffness="positive"/>
+    <EulerImplicitSolver name="solver" rayleighMass="2" rayleighStiffness="0.02"/>
     <ConstraintSolver name="constraints" refactorEvery="10" refactorDisplacement="0.5"/>
     <ServoCablePlant name="servos"/>
     <MotionCaptureSensor name="mocap" sigma="0.1" seed="2016"/>
