@@ -79,10 +79,14 @@ void ImplicitEuler::addMassAndDamping(double h, double stiffnessFactor) {
     }
 }
 
-double ImplicitEuler::addDampingStiffness(const Eigen::VectorXd& x, double h) {
-    if (!settings_.positiveDamping || settings_.rayleighStiffness == 0) return 1.0 + settings_.rayleighStiffness / h;
+void ImplicitEuler::assembleDampingStiffness(const Eigen::VectorXd& x) {
+    if (!dampsOnPositiveTangent()) return;
     if (!dampingStiffness_) dampingStiffness_ = std::make_unique<SparseAssembler>(A_);
     model_.assembleStiffness(x, 1.0, *dampingStiffness_, true);
+}
+
+double ImplicitEuler::addDampingStiffness(double h) {
+    if (!dampsOnPositiveTangent()) return 1.0 + settings_.rayleighStiffness / h;
     A_.addScaled(settings_.rayleighStiffness / h, *dampingStiffness_);
     return 1.0;
 }
@@ -131,7 +135,8 @@ void ImplicitEuler::factorAt(const Eigen::VectorXd& x, double h) {
     double stiffnessFactor = 1;
     try {
         model_.assembleStiffnessAndForce(x, A_, forceAtFactor_);
-        stiffnessFactor = addDampingStiffness(x, h);
+        assembleDampingStiffness(x);
+        stiffnessFactor = addDampingStiffness(h);
     } catch (const InvertedElementError& e) {
         throw NewtonError(std::string("implicit Euler: ") + e.what(), {});
     }
@@ -168,7 +173,8 @@ void ImplicitEuler::step(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::Ve
     double stiffnessFactor = 1;
     try {
         model_.assembleStiffnessAndForce(x, A_, f);
-        stiffnessFactor = addDampingStiffness(x, h);
+        assembleDampingStiffness(x);
+        stiffnessFactor = addDampingStiffness(h);
     } catch (const InvertedElementError& e) {
         throw NewtonError(std::string("implicit Euler: ") + e.what(), report);
     }
@@ -227,12 +233,7 @@ public:
         if (x == x_) {
             e_.A_.setZero();
             e_.A_.addScaled(1.0, *e_.startStiffness_);
-            if (e_.settings_.positiveDamping) {
-                if (dampingFactor_ != 0) e_.A_.addScaled(dampingFactor_, e_.getDampingStiffness());
-                e_.factorSystem(x, h_, 1.0, report);
-            } else {
-                e_.factorSystem(x, h_, 1.0 + dampingFactor_, report);
-            }
+            e_.factorSystem(x, h_, e_.addDampingStiffness(h_), report);
             return;
         }
         try {
@@ -272,10 +273,7 @@ void ImplicitEuler::stepNewton(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eig
     if (!startStiffness_) startStiffness_ = std::make_unique<SparseAssembler>(A_);
     try {
         model_.assembleStiffness(x, 1.0, *startStiffness_);
-        if (settings_.positiveDamping) {
-            if (!dampingStiffness_) dampingStiffness_ = std::make_unique<SparseAssembler>(A_);
-            model_.assembleStiffness(x, 1.0, *dampingStiffness_, true);
-        }
+        assembleDampingStiffness(x);
     } catch (const InvertedElementError& e) {
         throw NewtonError(std::string("implicit Euler: ") + e.what(), {});
     }

@@ -118,11 +118,16 @@ private:
     // factors it; where that is not positive definite, factors (1/h^2 + alpha/h) M + (1 + beta/h)
     // K+(x) instead (without K_f). Throws NewtonError.
     void factorSystem(const Eigen::VectorXd& x, double h, double stiffnessFactor, const NewtonReport& report);
-    // With A_ = K(x): adds (beta/h) K+(x) for positiveDamping and returns the stiffness factor left
-    // for addMassAndDamping (1), else returns 1 + beta/h (the damping on K(x) itself).
-    double addDampingStiffness(const Eigen::VectorXd& x, double h);
+    // positiveDamping with a stiffness damping: the damping's stiffness is K+, kept apart.
+    bool dampsOnPositiveTangent() const { return settings_.positiveDamping && settings_.rayleighStiffness != 0; }
+    // dampingStiffness_ = K+(x) (where dampsOnPositiveTangent).
+    void assembleDampingStiffness(const Eigen::VectorXd& x);
+    // With A_ = K: adds (beta/h) K+ (dampingStiffness_, assembled) where dampsOnPositiveTangent and
+    // returns the stiffness factor left for addMassAndDamping, 1; else returns 1 + beta/h (the
+    // damping on K itself).
+    double addDampingStiffness(double h);
     // The damping's stiffness at x_n of the Newton step: K+(x_n) or K(x_n).
-    const SparseAssembler& getDampingStiffness() const { return settings_.positiveDamping ? *dampingStiffness_ : *startStiffness_; }
+    const SparseAssembler& getDampingStiffness() const { return dampsOnPositiveTangent() ? *dampingStiffness_ : *startStiffness_; }
     // The globalized Newton step (newtonIterations > 1).
     void stepNewton(Eigen::VectorXd& x, Eigen::VectorXd& v, const Eigen::VectorXd& fext, double h);
     // sum over the point masses of M_p u (3n).

@@ -312,16 +312,3 @@ TEST(ConstraintErrors, StabilityCheckWithADynamicSolver) {
                 {"ConstraintSolver 'constraints': attribute 'stabilityCheck': checks quasi-static equilibria: has no effect with "
                  "EulerImplicitSolver 'solver'"});
 }
-
-// ---- EulerImplicitSolver: dampingStiffness ----
-
-TEST(ConstraintErrors, DampingStiffnessWithoutStiffnessDamping) {
-    // dampingStiffness names the stiffness of the rayleighStiffness term: without it, an error at
-    // the attribute; an unknown choice lists the choices.
-    const std::string base = cableBeamScene("small", {{"North", "north", kPoints, kPull, ""}}, R"(<EulerImplicitSolver name="solver" dampingStiffness="positive"/>)");
-    expectError(base, locate(base, "<EulerImplicitSolver", "dampingStiffness="),
-                {"EulerImplicitSolver 'solver': attribute 'dampingStiffness': has no effect unless rayleighStiffness > 0"});
-    const std::string unknown = replaced(base, R"(dampingStiffness="positive")", R"(rayleighStiffness="0.1" dampingStiffness="postive")");
-    expectError(unknown, locate(unknown, "<EulerImplicitSolver", "dampingStiffness="),
-                {"EulerImplicitSolver 'solver': attribute 'dampingStiffness'", "tangent", "positive"});
-}

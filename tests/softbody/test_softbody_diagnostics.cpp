@@ -169,6 +169,23 @@ TEST(SoftBodyDiagnostics, EulerImplicitSolverWithoutMass) {
                      "EulerImplicitSolver 'solver': a dynamic soft body needs a mass in its node (UniformMass or MeshMatrixMass)");
 }
 
+TEST(SoftBodyDiagnostics, DampingStiffnessWithoutStiffnessDamping) {
+    // dampingStiffness names the stiffness of the rayleighStiffness term: without that term it
+    // would be ignored.
+    const std::string mass = R"(        <UniformMass name="mass" totalMass="0.01"/>)";
+    const std::string solver = R"(        <EulerImplicitSolver name="solver" dampingStiffness="positive"/>)";
+    expectSceneError(softScene({kFem, mass, solver}), 8, col(solver, "dampingStiffness"),
+                     "EulerImplicitSolver 'solver': attribute 'dampingStiffness': has no effect unless rayleighStiffness > 0");
+}
+
+TEST(SoftBodyDiagnostics, DampingStiffnessMisspelled) {
+    const std::string mass = R"(        <UniformMass name="mass" totalMass="0.01"/>)";
+    const std::string solver = R"(        <EulerImplicitSolver name="solver" rayleighStiffness="0.1" dampingStiffness="postive"/>)";
+    expectSceneError(softScene({kFem, mass, solver}), 8, col(solver, "dampingStiffness"),
+                     "EulerImplicitSolver 'solver': attribute 'dampingStiffness': expected one of tangent, positive, got 'postive' "
+                     "(did you mean 'positive'?)");
+}
+
 TEST(SoftBodyDiagnostics, SettingAnOutputAttribute) {
     std::string loader = "        <MeshLoader name=\"loader\" filename=\"" + boxMesh() + "\" position=\"0 0 0\"/>";
     std::string xml = sceneXml("    <Node name=\"Beam\">\n" + loader + "\n    </Node>\n");

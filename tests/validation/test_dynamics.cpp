@@ -371,7 +371,7 @@ TEST(DynamicsValidation, DampingTakesItsShareOfTheEnergyWithTheStiffnessItNames)
         settings.positiveDamping = positive;
         fem::ImplicitEuler euler(beam.model, settings);
         Eigen::VectorXd x = beam.rest, v = Eigen::VectorXd::Zero(x.size());
-        double worst = 0, largestShare = 0, smallestPositiveEigenvalue = INFINITY;
+        double worst = 0, largestShare = 0, smallestRelativeEigenvalue = INFINITY;
         for (int k = 0; k < 60; ++k) {
             const Eigen::VectorXd x0 = x, v0 = v;
             const double E0 = euler.calcTotalEnergy(x0, v0, beam.tipLoad);
@@ -387,7 +387,7 @@ TEST(DynamicsValidation, DampingTakesItsShareOfTheEnergyWithTheStiffnessItNames)
             largestShare = std::max(largestShare, std::abs(expected));
             if (positive && k % 20 == 0) {
                 const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(0.5 * (KD + KD.transpose()));
-                smallestPositiveEigenvalue = std::min(smallestPositiveEigenvalue, eigen.eigenvalues()[0] / eigen.eigenvalues().cwiseAbs().maxCoeff());
+                smallestRelativeEigenvalue = std::min(smallestRelativeEigenvalue, eigen.eigenvalues()[0] / eigen.eigenvalues().cwiseAbs().maxCoeff());
             }
             if (positive) EXPECT_GE(expected, 0) << "step " << k;
         }
@@ -395,7 +395,7 @@ TEST(DynamicsValidation, DampingTakesItsShareOfTheEnergyWithTheStiffnessItNames)
                     positive ? "K+ (positive)" : "K (tangent)", largestShare, worst);
         EXPECT_GT(largestShare, 0.0);
         EXPECT_LT(worst, 1e-6 * largestShare);
-        if (positive) EXPECT_GT(smallestPositiveEigenvalue, -1e-12);  // K+ positive semi-definite (relative)
+        if (positive) EXPECT_GT(smallestRelativeEigenvalue, -1e-12);  // K+ positive semi-definite (relative)
     }
 }
 

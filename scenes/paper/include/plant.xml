@@ -10,8 +10,9 @@
        on K; on this exact tangent, indefinite where the cables compress the legs, the damping
        puts energy in and the top swings under constant servo targets: docs/solvers.md, "Damping
        on the exact tangent"; dampingStiffness="positive" stops it, not yet taken here because it
-       moves the figures of docs/control.md, which are to be remeasured with it); the operator is refactored every 10 steps or when a node moved 0.5 mm since
-       (ConstraintSolver refactorEvery / refactorDisplacement);
+       moves the figures of docs/control.md, which are to be remeasured with it); the operator
+       is refactored every 10 steps or when a node moved 0.5 mm since (ConstraintSolver
+       refactorEvery / refactorDisplacement);
      - servo-driven cables (ServoCablePlant): the controller's commands are displacement targets,
        followed at most 1 mm per step (100 mm/s); before control starts the cables hold the
        scene's initialTension by force, and the servos take that position as their zero
